@@ -1,0 +1,136 @@
+/* ----------------------------------------------------------------------
+   SPH-HYPDIFF: compute hypdiff/gradient (see doc/compute_hypdiff_gradient.rst).
+
+     compute ID group hypdiff/gradient d_NAME [operator pair|sph|lesph]   -> gx gy gz
+     compute ID group hypdiff/gradient v      [operator pair|sph|lesph]   -> div curlx curly curlz
+------------------------------------------------------------------------- */
+
+#include "compute_hypdiff_gradient.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "hypdiff_lmp_util.h"
+#include "memory.h"
+#include "pair_hypdiff.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+ComputeHypDiffGradient::ComputeHypDiffGradient(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg)
+{
+  if (narg < 4) utils::missing_cmd_args(FLERR, "compute hypdiff/gradient", error);
+  if (strcmp(arg[3], "v") == 0) {
+    velocity = true;
+  } else if (utils::strmatch(arg[3], "^d_")) {
+    name = arg[3] + 2;
+  } else {
+    error->all(FLERR, "compute hypdiff/gradient field must be 'v' or a custom property 'd_NAME', "
+               "got '{}'", arg[3]);
+  }
+  int iarg = 4;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "operator") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute hypdiff/gradient operator", error);
+      const std::string o = arg[iarg + 1];
+      if (o == "pair") op = Op::PAIR;
+      else if (o == "sph") op = Op::SPH;
+      else if (o == "lesph") op = Op::LESPH;
+      else
+        error->all(FLERR, "compute hypdiff/gradient operator must be pair, sph or lesph, got '{}'", o);
+      iarg += 2;
+    } else
+      error->all(FLERR, "Unknown compute hypdiff/gradient keyword '{}' (allowed: operator)", arg[iarg]);
+  }
+  peratom_flag = 1;
+  size_peratom_cols = velocity ? 4 : 3;
+  comm_forward = velocity ? 3 : 1;
+}
+
+ComputeHypDiffGradient::~ComputeHypDiffGradient()
+{
+  memory->destroy(out);
+  memory->destroy(field);
+}
+
+void ComputeHypDiffGradient::init()
+{
+  pair = HypDiffUtil::find_engine(lmp, "compute hypdiff/gradient");
+  if (!velocity) {
+    int flag, cols;
+    index = atom->find_custom(name.c_str(), flag, cols);
+    if (index < 0 || flag != 1 || cols != 0)
+      error->all(FLERR, "compute hypdiff/gradient: d_{} is not a custom per-atom double vector", name);
+  }
+  if (op == Op::LESPH && pair->gradient != PairHypDiff::Gradient::LESPH)
+    error->all(FLERR, "compute hypdiff/gradient operator lesph needs pair_style hypdiff gradient "
+               "lesph (the correction matrices are computed there)");
+}
+
+void ComputeHypDiffGradient::compute_peratom()
+{
+  invoked_peratom = update->ntimestep;
+  HypDiffUtil::require_current(lmp, pair, "compute hypdiff/gradient");
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(out);
+    memory->destroy(field);
+    memory->create(out, nmax, size_peratom_cols, "hypdiff/gradient:out");
+    memory->create(field, nmax, "hypdiff/gradient:field");
+    array_atom = out;
+  }
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int c = 0; c < size_peratom_cols; ++c) out[i][c] = 0.0;
+  const bool corrected = op == Op::LESPH || (op == Op::PAIR && pair->gradient == PairHypDiff::Gradient::LESPH);
+  // the field's ghost values must be those of this step, whatever changed it since the last
+  // border exchange
+  if (velocity) {
+    comm->forward_comm(this);
+    pair->velocity_derivatives(atom->v, groupbit, corrected, out);
+  } else {
+    const double *src = atom->dvector[index];
+    for (int i = 0; i < atom->nlocal; ++i) field[i] = src[i];
+    comm->forward_comm(this);
+    pair->difference_gradient(field, groupbit, corrected, out);
+  }
+}
+
+int ComputeHypDiffGradient::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  int m = 0;
+  if (velocity) {
+    double **v = atom->v;
+    for (int k = 0; k < n; ++k) {
+      buf[m++] = v[list[k]][0];
+      buf[m++] = v[list[k]][1];
+      buf[m++] = v[list[k]][2];
+    }
+  } else {
+    for (int k = 0; k < n; ++k) buf[m++] = field[list[k]];
+  }
+  return m;
+}
+
+void ComputeHypDiffGradient::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  if (velocity) {
+    double **v = atom->v;
+    for (int i = first; i < first + n; ++i) {
+      v[i][0] = buf[m++];
+      v[i][1] = buf[m++];
+      v[i][2] = buf[m++];
+    }
+  } else {
+    for (int i = first; i < first + n; ++i) field[i] = buf[m++];
+  }
+}
+
+double ComputeHypDiffGradient::memory_usage()
+{
+  return static_cast<double>(nmax) * (size_peratom_cols + 1) * sizeof(double);
+}

@@ -1,0 +1,43 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-HYPDIFF: small LAMMPS plumbing helpers shared by the styles.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_HYPDIFF_LMP_UTIL_H
+#define LMP_HYPDIFF_LMP_UTIL_H
+
+#include "error.h"
+#include "lammps.h"
+#include "lmptype.h"
+#include "pointers.h"
+
+#include <mpi.h>
+#include <string>
+
+namespace LAMMPS_NS {
+class PairHypDiff;
+namespace HypDiffUtil {
+
+  // Collective. Every rank passes the id of the first bad atom it owns (0 if none) and the value
+  // that made it bad. If any rank found one, all ranks stop with an error naming the smallest such
+  // atom id and its value: "<what>: atom <id> <detail> <value>".
+  inline void error_if_bad_atom(LAMMPS *lmp, tagint bad, double value, const std::string &what,
+                                const std::string &detail)
+  {
+    const tagint none = MAXTAGINT;
+    tagint mine = bad > 0 ? bad : none, first;
+    MPI_Allreduce(&mine, &first, 1, MPI_LMP_TAGINT, MPI_MIN, lmp->world);
+    if (first == none) return;
+    double v = (mine == first) ? value : 0.0, vall;
+    MPI_Allreduce(&v, &vall, 1, MPI_DOUBLE, MPI_SUM, lmp->world);
+    lmp->error->all(FLERR, "{}: atom {} {} {}", what, first, detail, vall);
+  }
+
+  // The active pair hypdiff engine (pair_style hypdiff or a derived style); error if none.
+  PairHypDiff *find_engine(LAMMPS *lmp, const std::string &who);
+  // Error unless the engine's per-atom results belong to the current timestep.
+  void require_current(LAMMPS *lmp, const PairHypDiff *pair, const std::string &who);
+
+}    // namespace HypDiffUtil
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,480 @@
+/* ----------------------------------------------------------------------
+   SPH-HYPDIFF: pair_style hypdiff (see doc/pair_hypdiff.rst).
+------------------------------------------------------------------------- */
+
+#include "pair_hypdiff.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_hypdiff_fluid.h"
+#include "force.h"
+#include "hypdiff_density.h"
+#include "hypdiff_geometry.h"
+#include "hypdiff_lmp_util.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+using namespace LAMMPS_NS;
+using namespace HypDiff;
+
+static constexpr double FOUR_PI_3 = 4.18879020478639098462;
+
+/* ---------------------------------------------------------------------- */
+
+PairHypDiff::PairHypDiff(LAMMPS *lmp) : Pair(lmp)
+{
+  single_enable = 0;
+  restartinfo = 0;
+  one_coeff = 1;
+  manybody_flag = 1;
+  no_virial_fdotr_compute = 1;    // full neighbour list: forces are written to i only
+  comm_forward = 6;
+  kernel = Kernel::from_name("wendland/c4");
+}
+
+PairHypDiff::~PairHypDiff()
+{
+  memory->destroy(cmat);
+  memory->destroy(cond);
+  memory->destroy(nngb);
+  memory->destroy(ncount);
+  memory->destroy(hiter);
+  memory->destroy(fallback);
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_style hypdiff keyword value ...
+------------------------------------------------------------------------- */
+
+void PairHypDiff::settings(int narg, char **arg)
+{
+  int iarg = 0;
+  while (iarg < narg) parse_keyword(narg, arg, iarg);
+  f_self = self_correction ? kernel.self_factor(nngb_target) : 1.0;
+}
+
+void PairHypDiff::parse_keyword(int narg, char **arg, int &iarg)
+{
+  const std::string key = arg[iarg];
+  auto need = [&](int n) {
+    if (iarg + n + 1 > narg)
+      utils::missing_cmd_args(FLERR, fmt::format("pair_style {} {}", force->pair_style, key), error);
+  };
+  if (key == "kernel") {
+    need(1);
+    if (strcmp(arg[iarg + 1], "file") == 0) {
+      need(2);
+      const std::string path = utils::get_potential_file_path(arg[iarg + 2]);
+      if (path.empty())
+        error->all(FLERR, "pair_style hypdiff kernel file: cannot find '{}' (searched the current "
+                   "folder and LAMMPS_POTENTIALS)", arg[iarg + 2]);
+      try {
+        kernel = Kernel::from_file(path);
+      } catch (const std::exception &e) {
+        error->all(FLERR, "pair_style hypdiff kernel file: {}", e.what());
+      }
+      iarg += 3;
+    } else {
+      try {
+        kernel = Kernel::from_name(arg[iarg + 1]);
+      } catch (const std::exception &e) {
+        error->all(FLERR, "pair_style hypdiff kernel: {} or 'file <path>'", e.what());
+      }
+      iarg += 2;
+    }
+  } else if (key == "neighbors") {
+    need(1);
+    const int n = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+    if (n < 8 || n > 4096)
+      error->all(FLERR, "pair_style hypdiff neighbors must be an integer in [8, 4096], got {}", n);
+    nngb_target = n;
+    iarg += 2;
+  } else if (key == "hdef") {
+    need(1);
+    if (strcmp(arg[iarg + 1], "smooth") == 0) hdef = HDef::SMOOTH;
+    else if (strcmp(arg[iarg + 1], "count") == 0)
+      hdef = HDef::COUNT;
+    else
+      error->all(FLERR, "pair_style hypdiff hdef must be 'smooth' or 'count', got '{}'", arg[iarg + 1]);
+    iarg += 2;
+  } else if (key == "htol") {
+    need(1);
+    htol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (!(htol >= 1e-14 && htol <= 0.1))
+      error->all(FLERR, "pair_style hypdiff htol must be in [1e-14, 0.1], got {}", arg[iarg + 1]);
+    iarg += 2;
+  } else if (key == "gradient") {
+    need(1);
+    if (strcmp(arg[iarg + 1], "sph") == 0) gradient = Gradient::SPH;
+    else if (strcmp(arg[iarg + 1], "lesph") == 0)
+      gradient = Gradient::LESPH;
+    else
+      error->all(FLERR, "pair_style hypdiff gradient must be 'sph' or 'lesph', got '{}'",
+                 arg[iarg + 1]);
+    iarg += 2;
+  } else if (key == "cutoff") {
+    need(1);
+    if (strcmp(arg[iarg + 1], "auto") == 0) {
+      cut_auto = true;
+      iarg += 2;
+      if (iarg < narg && utils::is_double(arg[iarg])) {
+        cut_auto_factor = utils::numeric(FLERR, arg[iarg], false, lmp);
+        if (!(cut_auto_factor >= 1.0 && cut_auto_factor <= 10.0))
+          error->all(FLERR, "pair_style hypdiff cutoff auto factor must be in [1, 10], got {}",
+                     arg[iarg]);
+        ++iarg;
+      }
+    } else {
+      cut_auto = false;
+      cut_global = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(cut_global > 0.0))
+        error->all(FLERR, "pair_style hypdiff cutoff must be 'auto' or a positive length, got {}",
+                   arg[iarg + 1]);
+      iarg += 2;
+    }
+  } else if (key == "selfcorr") {
+    need(1);
+    self_correction = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+    iarg += 2;
+  } else if (key == "cond_max") {
+    need(1);
+    cond_max = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (!(cond_max >= 1.0))
+      error->all(FLERR, "pair_style hypdiff cond_max must be >= 1, got {}", arg[iarg + 1]);
+    iarg += 2;
+  } else {
+    error->all(FLERR,
+               "Unknown pair_style {} keyword '{}' (allowed: kernel, neighbors, hdef, htol, "
+               "gradient, cutoff, selfcorr, cond_max{})",
+               force->pair_style, key, extra_keywords());
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairHypDiff::coeff(int narg, char **arg)
+{
+  if (narg != 2)
+    error->all(FLERR, "pair_coeff for pair_style hypdiff takes exactly '* *' (got {} args)", narg);
+  if (strcmp(arg[0], "*") != 0 || strcmp(arg[1], "*") != 0)
+    error->all(FLERR, "pair_coeff for pair_style hypdiff must be '* *': every type is fluid");
+  if (!allocated) {
+    allocated = 1;
+    const int n = atom->ntypes;
+    memory->create(setflag, n + 1, n + 1, "pair:setflag");
+    memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  }
+  for (int i = 1; i <= atom->ntypes; ++i)
+    for (int j = i; j <= atom->ntypes; ++j) setflag[i][j] = 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairHypDiff::init_style()
+{
+  auto fixes = modify->get_fix_by_style("^hypdiff/fluid$");
+  if (fixes.empty())
+    error->all(FLERR, "pair_style {} requires fix hypdiff/fluid to be defined first", force->pair_style);
+  fluid = dynamic_cast<FixHypDiffFluid *>(fixes[0]);
+  if (domain->dimension != 3) error->all(FLERR, "pair_style {} requires dimension 3", force->pair_style);
+  if (force->newton_pair == 0)
+    error->all(FLERR, "pair_style {} requires newton pair on", force->pair_style);
+  neighbor->add_request(this, NeighConst::REQ_FULL);
+}
+
+/* ----------------------------------------------------------------------
+   cutoff auto: factor x the support radius of a particle at the mean number density,
+   H = (3 N / (4 pi n))^(1/3). Re-evaluated at every init (each run).
+------------------------------------------------------------------------- */
+
+double PairHypDiff::init_one(int, int)
+{
+  if (cut_auto) {
+    const double volume = domain->xprd * domain->yprd * domain->zprd;
+    if (atom->natoms <= 0 || volume <= 0.0)
+      error->all(FLERR, "pair_style hypdiff cutoff auto needs atoms in a box");
+    const double n = atom->natoms / volume;
+    cut_global = cut_auto_factor * std::cbrt(nngb_target / (FOUR_PI_3 * n));
+  }
+  return cut_global;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairHypDiff::mass_of(int i) const
+{
+  return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+}
+
+void PairHypDiff::grow_arrays()
+{
+  if (atom->nmax <= nmax) return;
+  nmax = atom->nmax;
+  memory->destroy(cmat);
+  memory->destroy(cond);
+  memory->destroy(nngb);
+  memory->destroy(ncount);
+  memory->destroy(hiter);
+  memory->destroy(fallback);
+  memory->create(cmat, nmax, 6, "hypdiff:cmat");
+  memory->create(cond, nmax, "hypdiff:cond");
+  memory->create(nngb, nmax, "hypdiff:nngb");
+  memory->create(ncount, nmax, "hypdiff:ncount");
+  memory->create(hiter, nmax, "hypdiff:hiter");
+  memory->create(fallback, nmax, "hypdiff:fallback");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairHypDiff::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  const bool geometry_current = fluid->static_particles && neighbor->ago != 0 &&
+      last_compute_step >= 0 && nmax >= atom->nmax;
+  if (!geometry_current) {
+    grow_arrays();
+    density_pass();
+    comm_stage = COMM_DENSITY;
+    comm->forward_comm(this, 2);
+    geometry_pass();
+    if (needs_ghost_cmat()) {
+      comm_stage = COMM_CMAT;
+      comm->forward_comm(this, 6);
+    }
+    ++geometry_evaluations;
+  }
+  force_pass(eflag, vflag);
+  last_compute_step = update->ntimestep;
+}
+
+/* ----------------------------------------------------------------------
+   pass 1: h and rho for every local atom from its neighbours within the cutoff
+------------------------------------------------------------------------- */
+
+void PairHypDiff::density_pass()
+{
+  double **x = atom->x;
+  double *h = fluid->h();
+  double *rho = fluid->rho();
+  const tagint *tag = atom->tag;
+  const double cutsq_all = cut_global * cut_global;
+  const double h_max = 0.5 * cut_global;
+
+  tagint bad_cut = 0, bad_conv = 0, bad_rho = 0;
+  double need_h = 0.0, bad_rho_val = 0.0, bad_conv_val = 0.0;
+
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    rbuf.resize(jnum);
+    mbuf.resize(jnum);
+    int n = 0;
+    for (int jj = 0; jj < jnum; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq < cutsq_all) {
+        rbuf[n] = std::sqrt(rsq);
+        mbuf[n++] = mass_of(j);
+      }
+    }
+    HResult hr;
+    if (hdef == HDef::SMOOTH)
+      hr = solve_h_smooth(kernel, rbuf.data(), n, nngb_target, htol, h[i], h_max, f_self);
+    else
+      hr = solve_h_count(rbuf.data(), n, static_cast<int>(nngb_target), h_max);
+    // the count solve reorders rbuf; masses are only needed with distances in step, so redo
+    if (hdef == HDef::COUNT) {
+      n = 0;
+      for (int jj = 0; jj < jnum; ++jj) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        if (rsq < cutsq_all) rbuf[n++] = std::sqrt(rsq);
+      }
+    }
+    if (hr.status == HStatus::NEED_LARGER_CUTOFF) {
+      if (!bad_cut) bad_cut = tag[i], need_h = hr.h_needed;
+    } else if (hr.status == HStatus::NOT_CONVERGED) {
+      if (!bad_conv) bad_conv = tag[i], bad_conv_val = hr.nngb;
+    }
+    h[i] = hr.h;
+    nngb[i] = hr.nngb;
+    hiter[i] = hr.bisected ? -hr.iterations : hr.iterations;
+    const double H = 2.0 * hr.h;
+    int inside = 0;
+    for (int k = 0; k < n; ++k) inside += (rbuf[k] < H);
+    ncount[i] = inside;
+    rho[i] = density_sum(kernel, rbuf.data(), mbuf.data(), n, mass_of(i), hr.h, f_self);
+    if (!(rho[i] > 0.0) || !std::isfinite(rho[i]) || !std::isfinite(h[i]))
+      if (!bad_rho) bad_rho = tag[i], bad_rho_val = rho[i];
+  }
+
+  HypDiffUtil::error_if_bad_atom(lmp, bad_rho, bad_rho_val, "pair hypdiff",
+                                 "has a non-finite position, h or density: rho =");
+  // needed support 2h vs the list: report the cutoff that would hold it (with 10% margin)
+  HypDiffUtil::error_if_bad_atom(
+      lmp, bad_cut, 2.2 * need_h, "pair hypdiff",
+      fmt::format("needs kernel support 2h beyond the neighbour cutoff {} (fewer than {} neighbours "
+                  "within it); set pair_style hypdiff 'cutoff' (or 'cutoff auto <factor>') to at "
+                  "least", cut_global, nngb_target));
+  HypDiffUtil::error_if_bad_atom(lmp, bad_conv, bad_conv_val, "pair hypdiff",
+                                 "smoothing length did not converge; last neighbour number");
+}
+
+/* ----------------------------------------------------------------------
+   pass 2: LESPH correction matrices (C_i = I for plain SPH gradients)
+------------------------------------------------------------------------- */
+
+void PairHypDiff::geometry_pass()
+{
+  const int nlocal = atom->nlocal;
+  if (gradient == Gradient::SPH) {
+    const Mat3 I = Mat3::Identity();
+    for (int i = 0; i < nlocal; ++i) {
+      pack_symmetric(I, cmat[i]);
+      cond[i] = 0.0;
+      fallback[i] = 0;
+    }
+    return;
+  }
+  double **x = atom->x;
+  const double *h = fluid->h();
+  const double *rho = fluid->rho();
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    const double H = 2.0 * h[i];
+    const double Hsq = H * H;
+    Mat3 Cinv = Mat3::Zero();
+    for (int jj = 0; jj < jnum; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      const double rsq = rij.squaredNorm();
+      if (rsq >= Hsq || rsq == 0.0) continue;
+      const double r = std::sqrt(rsq);
+      add_correction_inverse(Cinv, mass_of(j) / rho[j], kernel.dw_dr(r, h[i]) / r, rij);
+    }
+    const Correction c = invert_correction(Cinv, cond_max);
+    pack_symmetric(c.C, cmat[i]);
+    cond[i] = c.cond;
+    fallback[i] = c.fallback ? 1 : 0;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairHypDiff::difference_gradient(const double *f, int groupbit, bool corrected,
+                                      double **grad) const
+{
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  const double *h = fluid->h();
+  const double *rho = fluid->rho();
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    const int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    const double Hsq = 4.0 * h[i] * h[i];
+    Vec3 g = Vec3::Zero();
+    for (int jj = 0; jj < jnum; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      const double rsq = rij.squaredNorm();
+      if (rsq >= Hsq || rsq == 0.0) continue;
+      const double r = std::sqrt(rsq);
+      add_difference_gradient(g, mass_of(j) / rho[j], f[j] - f[i], kernel.dw_dr(r, h[i]) / r, rij);
+    }
+    if (corrected) g = unpack_symmetric(cmat[i]) * g;
+    grad[i][0] = g(0), grad[i][1] = g(1), grad[i][2] = g(2);
+  }
+}
+
+void PairHypDiff::velocity_derivatives(double **v, int groupbit, bool corrected, double **out) const
+{
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  const double *h = fluid->h();
+  const double *rho = fluid->rho();
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    const int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    const double Hsq = 4.0 * h[i] * h[i];
+    Mat3 M = Mat3::Zero();
+    const Vec3 vi(v[i][0], v[i][1], v[i][2]);
+    for (int jj = 0; jj < jnum; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      const double rsq = rij.squaredNorm();
+      if (rsq >= Hsq || rsq == 0.0) continue;
+      const double r = std::sqrt(rsq);
+      const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
+      add_difference_gradient(M, mass_of(j) / rho[j], dv, kernel.dw_dr(r, h[i]) / r, rij);
+    }
+    // rows of M are gradients of the components: the correction acts on the derivative index
+    if (corrected) M = M * unpack_symmetric(cmat[i]);
+    const Vec3 c = curl(M);
+    out[i][0] = divergence(M), out[i][1] = c(0), out[i][2] = c(1), out[i][3] = c(2);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairHypDiff::pack_forward_comm(int n, int *list_, double *buf, int, int *)
+{
+  int m = 0;
+  if (comm_stage == COMM_DENSITY) {
+    const double *h = fluid->h();
+    const double *rho = fluid->rho();
+    for (int k = 0; k < n; ++k) {
+      buf[m++] = rho[list_[k]];
+      buf[m++] = h[list_[k]];
+    }
+  } else {
+    for (int k = 0; k < n; ++k)
+      for (int c = 0; c < 6; ++c) buf[m++] = cmat[list_[k]][c];
+  }
+  return m;
+}
+
+void PairHypDiff::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  if (comm_stage == COMM_DENSITY) {
+    double *h = fluid->h();
+    double *rho = fluid->rho();
+    for (int i = first; i < first + n; ++i) {
+      rho[i] = buf[m++];
+      h[i] = buf[m++];
+    }
+  } else {
+    for (int i = first; i < first + n; ++i)
+      for (int c = 0; c < 6; ++c) cmat[i][c] = buf[m++];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairHypDiff::memory_usage()
+{
+  return static_cast<double>(nmax) * (6 * sizeof(double) + 2 * sizeof(double) + 3 * sizeof(int));
+}

@@ -1,0 +1,97 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-HYPDIFF: pair_style hypdiff, the neighbour-loop engine.
+
+   Each force evaluation runs the passes a scene needs, with a ghost update between them:
+     1. density: per-particle h from the neighbour number (hypdiff_density.h) and rho;
+        forward comm of rho and h;
+     2. geometry (LESPH): the correction matrix C_i (hypdiff_geometry.h);
+     3. forces (derived styles; pair hypdiff/glass adds the glass-relaxation pressure).
+   With fix hypdiff/fluid static yes, passes 1-2 run only when the neighbour list was rebuilt.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(hypdiff,PairHypDiff);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_HYPDIFF_H
+#define LMP_PAIR_HYPDIFF_H
+
+#include "hypdiff_kernel.h"
+#include "pair.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairHypDiff : public Pair {
+ public:
+  PairHypDiff(class LAMMPS *);
+  ~PairHypDiff() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  double memory_usage() override;
+
+  enum class HDef { SMOOTH, COUNT };
+  enum class Gradient { SPH, LESPH };
+
+  // ---- model settings (read by computes and, later, physics modules) ----
+  HypDiff::Kernel kernel;
+  double nngb_target = 64.0;
+  HDef hdef = HDef::SMOOTH;
+  double htol = 1e-6;
+  Gradient gradient = Gradient::LESPH;
+  bool self_correction = true;
+  double cond_max = 1e3;
+  double f_self = 1.0;    // self-contribution factor in use
+
+  // ---- per-atom results of the last geometry evaluation (local atoms) ----
+  double **cmat = nullptr;    // C_i packed symmetric (xx yy zz xy xz yz); identity for SPH
+  double *cond = nullptr;     // condition number of C_i^-1 (0 when gradient sph)
+  double *nngb = nullptr;     // achieved neighbour number (smooth N_eff or count)
+  int *ncount = nullptr;      // particles j != i with r_ij < H_i
+  int *hiter = nullptr;       // N_eff evaluations in the h solve (negative: bisection used)
+  int *fallback = nullptr;    // 1 where C_i = I was used because C_i^-1 was ill-conditioned
+  bigint last_compute_step = -1;    // timestep of the last compute() (valid results)
+  bigint geometry_evaluations = 0;  // how many times passes 1-2 ran (static mode: once per run)
+
+  class FixHypDiffFluid *fluid = nullptr;
+
+  // sum_j V_j (f_j - f_i) grad_i W_ij(h_i), times C_i if corrected, for local atoms in groupbit.
+  // f must be valid for ghosts.
+  void difference_gradient(const double *f, int groupbit, bool corrected, double **grad) const;
+  // Velocity gradient tensor; writes div v, curl v (4 columns). v must be valid for ghosts.
+  void velocity_derivatives(double **v, int groupbit, bool corrected, double **out) const;
+  double mass_of(int i) const;
+  class NeighList *neighbor_list() const { return list; }
+
+ protected:
+  double cut_global = 0.0;
+  bool cut_auto = true;
+  double cut_auto_factor = 1.3;
+  int nmax = 0;
+  enum CommStage { COMM_DENSITY, COMM_CMAT };
+  CommStage comm_stage = COMM_DENSITY;
+  std::vector<double> rbuf, mbuf;
+
+  void grow_arrays();
+  void density_pass();
+  void geometry_pass();
+  virtual void force_pass(int /*eflag*/, int /*vflag*/) {}
+  virtual bool needs_ghost_cmat() const { return false; }
+  // parses one keyword of the engine at arg[iarg] and advances iarg; derived styles parse their
+  // own keywords first and list them in extra_keywords() for the error message
+  void parse_keyword(int narg, char **arg, int &iarg);
+  virtual const char *extra_keywords() const { return ""; }
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,448 @@
+// Tests of the SPH-HYPDIFF styles inside a LAMMPS instance (one MPI rank; the rank-count and
+// restart checks are script tests, see CMakeLists.txt).
+#include "atom.h"
+#include "compute.h"
+#include "exceptions.h"
+#include "force.h"
+#include "input.h"
+#include "lammps.h"
+#include "modify.h"
+#include "pair_hypdiff.h"
+#include "variable.h"
+
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+using LAMMPS_NS::LAMMPS;
+
+namespace {
+
+const std::string GLASS = SPH_HYPDIFF_TEST_DATA "/glass_10.data";    // 10^3 particles, spacing 1
+
+class Lmp {
+ public:
+  Lmp()
+  {
+    const char *args[] = {"test", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
+    lmp = std::make_unique<LAMMPS>(8, const_cast<char **>(args), MPI_COMM_WORLD);
+  }
+  void cmd(const std::string &line) { lmp->input->one(line); }
+  void cmds(const std::vector<std::string> &lines)
+  {
+    for (const auto &l : lines) cmd(l);
+  }
+  double eval(const std::string &expr) { return lmp->input->variable->compute_equal(expr); }
+  double stat(int k)    // compute hypdiff/stats element k (1-based), compute ID "st"
+  {
+    return eval("c_st[" + std::to_string(k) + "]");
+  }
+  LAMMPS_NS::Compute *compute(const std::string &id) { return lmp->modify->get_compute_by_id(id); }
+  std::unique_ptr<LAMMPS> lmp;
+};
+
+// A periodic simple cubic lattice of spacing 1 (rho = 1).
+void make_lattice(Lmp &l, int n)
+{
+  l.cmds({"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
+          "lattice sc 1.0", "region box block 0 " + std::to_string(n) + " 0 " + std::to_string(n) +
+              " 0 " + std::to_string(n),
+          "create_box 1 box", "create_atoms 1 box", "mass 1 1.0"});
+}
+
+void read_glass(Lmp &l, const std::string &pre = "")
+{
+  l.cmds({"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p"});
+  if (!pre.empty()) l.cmd(pre);
+  l.cmd("read_data " + GLASS);
+}
+
+std::string error_of(const std::vector<std::string> &setup, const std::vector<std::string> &bad)
+{
+  Lmp l;
+  l.cmds(setup);
+  try {
+    l.cmds(bad);
+  } catch (LAMMPS_NS::LAMMPSException &e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}    // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Density of a uniform lattice, every kernel, 64 neighbours
+// ---------------------------------------------------------------------------------------------
+
+class LatticeDensity : public ::testing::TestWithParam<std::pair<const char *, double>> {};
+
+TEST_P(LatticeDensity, WithinToleranceOfExact)
+{
+  const auto [kernel, tol] = GetParam();
+  Lmp l;
+  make_lattice(l, 10);
+  l.cmds({"fix fl all hypdiff/fluid static yes",
+          std::string("pair_style hypdiff kernel ") + kernel + " neighbors 64", "pair_coeff * *",
+          "compute st all hypdiff/stats", "run 0"});
+  const double err = l.stat(1) - 1.0;
+  std::printf("[ MEASURE  ] lattice density error %-12s at 64 neighbours: %+.4f %%\n", kernel,
+              100.0 * err);
+  EXPECT_LT(std::fabs(err), tol);
+  EXPECT_LT(l.stat(2), 1e-6);    // every lattice site is equivalent (up to htol = 1e-6)
+}
+
+// 0.5 % for all but Wendland C6, which measures +0.71 % at 64 neighbours with the Dehnen & Aly
+// self-correction (C6 is the widest kernel: 64 neighbours under-resolve it); see the C6 test below.
+INSTANTIATE_TEST_SUITE_P(Kernels, LatticeDensity,
+                         ::testing::Values(std::make_pair("cubic", 0.005),
+                                           std::make_pair("quintic", 0.005),
+                                           std::make_pair("wendland/c2", 0.005),
+                                           std::make_pair("wendland/c4", 0.005),
+                                           std::make_pair("wendland/c6", 0.0075)));
+
+TEST(LatticeDensity, WendlandC6ConvergesWithNeighbourNumber)
+{
+  double err[2];
+  int k = 0;
+  for (int n : {64, 200}) {
+    Lmp l;
+    make_lattice(l, 12);
+    l.cmds({"fix fl all hypdiff/fluid static yes",
+            "pair_style hypdiff kernel wendland/c6 neighbors " + std::to_string(n),
+            "pair_coeff * *", "compute st all hypdiff/stats", "run 0"});
+    err[k++] = std::fabs(l.stat(1) - 1.0);
+  }
+  std::printf("[ MEASURE  ] wendland/c6 lattice density error: 64 ngb %.4f %%, 200 ngb %.4f %%\n",
+              100 * err[0], 100 * err[1]);
+  EXPECT_LT(err[1], 0.005);
+  EXPECT_LT(err[1], err[0]);
+}
+
+TEST(LatticeDensity, SelfCorrectionMattersForWendland)
+{
+  Lmp l;
+  make_lattice(l, 10);
+  l.cmds({"fix fl all hypdiff/fluid static yes",
+          "pair_style hypdiff kernel wendland/c2 neighbors 64 selfcorr no", "pair_coeff * *",
+          "compute st all hypdiff/stats", "run 0"});
+  EXPECT_GT(l.stat(1) - 1.0, 0.01);    // uncorrected Wendland C2 overestimates by ~1.5 %
+}
+
+// ---------------------------------------------------------------------------------------------
+// Neighbour numbers on a glass
+// ---------------------------------------------------------------------------------------------
+
+class GlassNeighbours : public ::testing::TestWithParam<int> {};
+
+TEST_P(GlassNeighbours, SmoothDefinitionHitsTargetWithinTolerance)
+{
+  const int n = GetParam();
+  Lmp l;
+  read_glass(l);
+  l.cmds({"fix fl all hypdiff/fluid static yes",
+          "pair_style hypdiff kernel wendland/c4 neighbors " + std::to_string(n) + " htol 1e-8",
+          "pair_coeff * *", "compute st all hypdiff/stats", "run 0"});
+  EXPECT_NEAR(l.stat(3), n, 1e-8 * n);
+  EXPECT_NEAR(l.stat(4), n, 1e-8 * n);
+  std::printf("[ MEASURE  ] glass %d neighbours: N_eff %.8g..%.8g, particles inside 2h %g..%g, "
+              "std(rho)/rho %.3e, max h evaluations %g\n",
+              n, l.stat(3), l.stat(4), l.stat(9), l.stat(10), l.stat(2), l.stat(13));
+}
+
+TEST_P(GlassNeighbours, CountDefinitionIsExact)
+{
+  const int n = GetParam();
+  Lmp l;
+  read_glass(l);
+  l.cmds({"fix fl all hypdiff/fluid static yes",
+          "pair_style hypdiff kernel wendland/c4 hdef count neighbors " + std::to_string(n),
+          "pair_coeff * *", "compute st all hypdiff/stats", "run 0"});
+  EXPECT_EQ(l.stat(3), n);
+  EXPECT_EQ(l.stat(4), n);
+  EXPECT_EQ(l.stat(10), n - 1);    // the N-th neighbour sits on the support edge
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, GlassNeighbours, ::testing::Values(32, 64, 128));
+
+TEST(Glass, QualityOfTheShippedGlass)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"fix fl all hypdiff/fluid static yes", "pair_style hypdiff kernel wendland/c4 neighbors 64",
+          "pair_coeff * *", "compute st all hypdiff/stats", "run 0"});
+  std::printf("[ MEASURE  ] glass_10 std(rho)/mean(rho) = %.4e, mean rho = %.6f\n", l.stat(2),
+              l.stat(1));
+  EXPECT_LT(l.stat(2), 5e-3);
+  EXPECT_NEAR(l.stat(1), 1.0, 0.01);
+  EXPECT_EQ(l.stat(11), 0);    // no correction-matrix fallback on a glass
+  EXPECT_LT(l.stat(12), 2.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Linear exactness of the LESPH gradient on a glass
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+// max relative error of the gradient of u = 2x - 3y + 0.5z over particles whose kernel support
+// does not cross the periodic boundary (where the linear field is discontinuous)
+double linear_gradient_error(const std::string &gradient, const std::string &op)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"fix fl all hypdiff/fluid static yes",
+          "pair_style hypdiff kernel wendland/c4 neighbors 64 gradient " + gradient,
+          "pair_coeff * *", "variable lin atom 2*x-3*y+0.5*z+10", "set group all d_u v_lin",
+          "region inner block 3 7 3 7 3 7", "group inner region inner",
+          "compute g inner hypdiff/gradient d_u operator " + op, "run 0"});
+  auto *c = l.compute("g");
+  c->compute_peratom();
+  double worst = 0.0;
+  const double g[3] = {2.0, -3.0, 0.5}, gn = std::sqrt(4 + 9 + 0.25);
+  int counted = 0;
+  for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+    const double *x = l.lmp->atom->x[i];
+    if (x[0] < 3 || x[0] > 7 || x[1] < 3 || x[1] > 7 || x[2] < 3 || x[2] > 7) continue;
+    const double *d = c->array_atom[i];
+    const double e = std::sqrt(std::pow(d[0] - g[0], 2) + std::pow(d[1] - g[1], 2) +
+                               std::pow(d[2] - g[2], 2)) / gn;
+    worst = std::fmax(worst, e);
+    ++counted;
+  }
+  EXPECT_GT(counted, 30);
+  return worst;
+}
+}    // namespace
+
+TEST(LinearExactness, LesphGradientIsExactToRoundOff)
+{
+  const double e = linear_gradient_error("lesph", "pair");
+  std::printf("[ MEASURE  ] LESPH gradient of a linear field on the glass: max rel error %.3e\n", e);
+  EXPECT_LT(e, 1e-10);
+}
+
+TEST(LinearExactness, SphGradientErrorIsReported)
+{
+  const double e = linear_gradient_error("sph", "pair");
+  std::printf("[ MEASURE  ] SPH difference gradient of a linear field on the glass: max rel error "
+              "%.3e\n", e);
+  EXPECT_GT(e, 1e-4);    // the plain SPH gradient is not exact on a glass
+  EXPECT_LT(e, 0.2);
+  // with LESPH geometry, the sph operator is still the uncorrected one
+  EXPECT_NEAR(linear_gradient_error("lesph", "sph"), e, 1e-12);
+}
+
+TEST(LinearExactness, VelocityDivergenceAndCurl)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"fix fl all hypdiff/fluid static yes", "pair_style hypdiff kernel wendland/c4 neighbors 64",
+          "pair_coeff * *", "variable vx atom 0.3*x-1.0*y+0.2*z", "variable vy atom 0.7*x-0.1*y+0.4*z",
+          "variable vz atom -0.5*x+0.9*y+0.6*z", "velocity all set v_vx v_vy v_vz",
+          "region inner block 3 7 3 7 3 7", "group inner region inner",
+          "compute dv inner hypdiff/gradient v", "run 0"});
+  auto *c = l.compute("dv");
+  c->compute_peratom();
+  const double expect[4] = {0.8, 0.9 - 0.4, 0.2 + 0.5, 0.7 + 1.0};
+  double worst = 0.0;
+  for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+    const double *x = l.lmp->atom->x[i];
+    if (x[0] < 3 || x[0] > 7 || x[1] < 3 || x[1] > 7 || x[2] < 3 || x[2] > 7) continue;
+    for (int k = 0; k < 4; ++k) worst = std::fmax(worst, std::fabs(c->array_atom[i][k] - expect[k]));
+  }
+  EXPECT_LT(worst, 1e-10);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Masses, static mode, per-atom state
+// ---------------------------------------------------------------------------------------------
+
+TEST(Masses, PerAtomMassesScaleDensityButNotH)
+{
+  Lmp a, b;
+  read_glass(a);
+  read_glass(b, "fix rm all property/atom rmass ghost yes");
+  for (Lmp *l : {&a, &b})
+    l->cmds({"fix fl all hypdiff/fluid static yes",
+             "pair_style hypdiff kernel wendland/c4 neighbors 64", "pair_coeff * *",
+             "compute st all hypdiff/stats"});
+  b.cmds({"set group all mass 1.0", "set atom 1*500 mass 3.0", "run 0"});
+  a.cmd("run 0");
+  // h depends on positions only; rho_b = rho_a where all neighbours are light, larger elsewhere
+  EXPECT_NEAR(a.stat(7), b.stat(7), 1e-14);
+  EXPECT_NEAR(a.stat(8), b.stat(8), 1e-14);
+  EXPECT_GT(b.stat(1), 1.5 * a.stat(1));
+  // uniform scaling of all masses scales rho exactly
+  b.cmds({"set group all mass 2.0", "run 0"});
+  EXPECT_NEAR(b.stat(1), 2.0 * a.stat(1), 1e-12);
+  EXPECT_NEAR(b.stat(2), a.stat(2), 1e-12);
+}
+
+TEST(StaticMode, GeometryComputedOncePerRun)
+{
+  for (const char *stat : {"yes", "no"}) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({std::string("fix fl all hypdiff/fluid static ") + stat,
+            "pair_style hypdiff kernel wendland/c4 neighbors 64", "pair_coeff * *", "run 10",
+            "run 5"});
+    auto *pair = dynamic_cast<LAMMPS_NS::PairHypDiff *>(l.lmp->force->pair);
+    ASSERT_NE(pair, nullptr);
+    // static: once in each run's setup; dynamic: setup + every step
+    EXPECT_EQ(pair->geometry_evaluations, std::string(stat) == "yes" ? 2 : 17) << stat;
+  }
+}
+
+TEST(State, SetDumpVariablesOnCustomProperties)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"fix fl all hypdiff/fluid static yes", "pair_style hypdiff kernel wendland/c4 neighbors 64",
+          "pair_coeff * *", "variable uinit atom 1.0+0.1*x", "set group all d_u v_uinit",
+          "compute up all property/atom d_u d_rho d_h", "compute su all reduce sum c_up[1]",
+          "compute rr all reduce max c_up[2]", "run 0"});
+  double sumx = 0.0;
+  for (int i = 0; i < l.lmp->atom->nlocal; ++i) sumx += 1.0 + 0.1 * l.lmp->atom->x[i][0];
+  EXPECT_NEAR(l.eval("c_su"), sumx, 1e-9);
+  EXPECT_GT(l.eval("c_rr"), 0.99);
+  // atom-style variables see d_rho
+  l.cmds({"variable r atom d_rho*2", "compute rs all reduce sum v_r",
+          "compute rsum all reduce sum c_up[2]", "run 0"});
+  EXPECT_NEAR(l.eval("c_rs"), 2.0 * l.eval("c_rsum"), 1e-9);
+  EXPECT_NEAR(l.eval("c_rsum") / l.lmp->atom->natoms, 1.0, 0.01);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: each gives a clear error naming the keyword and the allowed values
+// ---------------------------------------------------------------------------------------------
+
+struct BadInput {
+  const char *name;
+  std::vector<std::string> commands;
+  const char *expect;    // substring of the error message
+};
+
+class BadInputs : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(BadInputs, GiveAClearError)
+{
+  const BadInput &b = GetParam();
+  const std::vector<std::string> setup = {"units lj", "atom_style atomic", "atom_modify map array",
+                                          "boundary p p p", "read_data " + GLASS};
+  const std::string msg = error_of(setup, b.commands);
+  EXPECT_NE(msg.find(b.expect), std::string::npos) << b.name << ": got '" << msg << "'";
+}
+
+const std::string PAIR_OK = "pair_style hypdiff kernel wendland/c4 neighbors 64";
+
+INSTANTIATE_TEST_SUITE_P(
+    Errors, BadInputs,
+    ::testing::Values(
+        BadInput{"unknown_kernel", {"fix fl all hypdiff/fluid", "pair_style hypdiff kernel gauss"},
+                 "unknown kernel 'gauss' (allowed: cubic, quintic, wendland/c2, wendland/c4, wendland/c6)"},
+        BadInput{"missing_kernel_file",
+                 {"fix fl all hypdiff/fluid", "pair_style hypdiff kernel file nosuch.kernel"},
+                 "cannot find 'nosuch.kernel'"},
+        BadInput{"neighbors_too_small",
+                 {"fix fl all hypdiff/fluid", "pair_style hypdiff neighbors 3"},
+                 "neighbors must be an integer in [8, 4096], got 3"},
+        BadInput{"neighbors_not_integer",
+                 {"fix fl all hypdiff/fluid", "pair_style hypdiff neighbors 6.5"},
+                 "Expected integer parameter instead of '6.5'"},
+        BadInput{"missing_argument", {"fix fl all hypdiff/fluid", "pair_style hypdiff neighbors"},
+                 "Illegal pair_style hypdiff neighbors command: missing argument"},
+        BadInput{"unknown_pair_keyword", {"fix fl all hypdiff/fluid", "pair_style hypdiff smooth 3"},
+                 "Unknown pair_style hypdiff keyword 'smooth' (allowed: kernel, neighbors, hdef"},
+        BadInput{"bad_hdef", {"fix fl all hypdiff/fluid", "pair_style hypdiff hdef exact"},
+                 "hdef must be 'smooth' or 'count', got 'exact'"},
+        BadInput{"bad_gradient", {"fix fl all hypdiff/fluid", "pair_style hypdiff gradient isph"},
+                 "gradient must be 'sph' or 'lesph', got 'isph'"},
+        BadInput{"negative_cutoff", {"fix fl all hypdiff/fluid", "pair_style hypdiff cutoff -1"},
+                 "cutoff must be 'auto' or a positive length, got -1"},
+        BadInput{"bad_htol", {"fix fl all hypdiff/fluid", "pair_style hypdiff htol 0.5"},
+                 "htol must be in [1e-14, 0.1], got 0.5"},
+        BadInput{"bad_cond_max", {"fix fl all hypdiff/fluid", "pair_style hypdiff cond_max 0.1"},
+                 "cond_max must be >= 1, got 0.1"},
+        BadInput{"pair_without_fix", {PAIR_OK, "pair_coeff * *", "run 0"},
+                 "requires fix hypdiff/fluid to be defined first"},
+        BadInput{"pair_coeff_not_star", {"fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff 1 1"},
+                 "must start with * *"},
+        BadInput{"cutoff_too_small",
+                 {"fix fl all hypdiff/fluid", "pair_style hypdiff neighbors 64 cutoff 1.5",
+                  "pair_coeff * *", "run 0"},
+                 "needs kernel support 2h beyond the neighbour cutoff 1.5"},
+        BadInput{"negative_mass",
+                 {"fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff * *", "mass 1 -1.0", "run 0"},
+                 "mass"},
+        BadInput{"lesph_operator_without_lesph",
+                 {"fix fl all hypdiff/fluid", "pair_style hypdiff gradient sph", "pair_coeff * *",
+                  "compute g all hypdiff/gradient d_u operator lesph", "run 0"},
+                 "operator lesph needs pair_style hypdiff gradient lesph"},
+        BadInput{"unknown_fix_keyword", {"fix fl all hypdiff/fluid moving yes"},
+                 "Unknown fix hypdiff/fluid keyword 'moving' (allowed: static)"},
+        BadInput{"two_fluid_fixes", {"fix fl all hypdiff/fluid", "fix f2 all hypdiff/fluid"},
+                 "Only one fix hypdiff/fluid may be defined"},
+        BadInput{"unknown_atom_field", {"fix fl all hypdiff/fluid", "compute a all hypdiff/atom foo"},
+                 "Unknown compute hypdiff/atom field 'foo' (allowed: nngb, count"},
+        BadInput{"gradient_bad_field",
+                 {"fix fl all hypdiff/fluid", "compute g all hypdiff/gradient x"},
+                 "field must be 'v' or a custom property 'd_NAME', got 'x'"},
+        BadInput{"gradient_missing_property",
+                 {"fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff * *",
+                  "compute g all hypdiff/gradient d_nothere", "run 0"},
+                 "d_nothere is not a custom per-atom double vector"},
+        BadInput{"compute_without_engine",
+                 {"fix fl all hypdiff/fluid", "pair_style zero 2.0", "pair_coeff * *",
+                  "compute st all hypdiff/stats", "run 0"},
+                 "requires pair_style hypdiff"}),
+    [](const ::testing::TestParamInfo<BadInput> &info) { return std::string(info.param.name); });
+
+// invalid states set behind LAMMPS' back (a corrupted data file would do the same)
+TEST(InvalidState, NonPositivePerAtomMassNamesTheAtom)
+{
+  Lmp l;
+  read_glass(l, "fix rm all property/atom rmass ghost yes");
+  l.cmds({"set group all mass 1.0", "fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff * *"});
+  const int i = l.lmp->atom->map(42);
+  ASSERT_GE(i, 0);
+  l.lmp->atom->rmass[i] = -2.0;
+  std::string msg = "(no error)";
+  try {
+    l.cmd("run 0");
+  } catch (LAMMPS_NS::LAMMPSException &e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("atom 42 needs a positive finite mass, has -2"), std::string::npos) << msg;
+}
+
+TEST(InvalidState, NonFiniteDensityNamesTheAtom)
+{
+  Lmp l;
+  read_glass(l, "fix rm all property/atom rmass ghost yes");
+  l.cmds({"set group all mass 1.0", "fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff * *",
+          "run 0"});
+  // a NaN mass on a neighbour poisons the density sums of the particles around it
+  const int i = l.lmp->atom->map(7);
+  l.lmp->atom->rmass[i] = std::nan("");
+  std::string msg = "(no error)";
+  try {
+    l.cmd("run 0");
+  } catch (LAMMPS_NS::LAMMPSException &e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("atom 7"), std::string::npos) << msg;
+}
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  const int rc = RUN_ALL_TESTS();
+  MPI_Finalize();
+  return rc;
+}

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Rank-count agreement (1, 2, 4 MPI ranks) and restart continuation, with the built lmp.
+#   test_mpi_restart.sh LMP DATA_DIR
+set -u
+lmp=$1
+data=$2
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+cp "$data/glass_10.data" .
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+pass=0
+fail=0
+check() {    # name command...
+  local name=$1
+  shift
+  if "$@" > "$name.out" 2>&1; then
+    pass=$((pass + 1))
+    echo "PASS $name"
+  else
+    fail=$((fail + 1))
+    echo "FAIL $name"
+    cat "$name.out"
+  fi
+}
+for np in 1 2 4; do
+  check "run_np$np" mpirun -np $np --oversubscribe "$lmp" -in "$here/inputs/fields.in" \
+    -var tag np$np -log log.np$np -screen none
+done
+for np in 2 4; do
+  # geometry is a fixed sum per particle: ranks change only the summation order
+  check "static_np1_vs_np$np" python3 "$here/compare_dumps.py" static_np1.dump static_np$np.dump 1e-12
+  # 40 steps of dynamics amplify round-off a little (measured ~1e-14)
+  check "dynamic_np1_vs_np$np" python3 "$here/compare_dumps.py" dyn_np1.dump dyn_np$np.dump 1e-11
+done
+for np in 1 2; do
+  check "restart_run_np$np" mpirun -np $np --oversubscribe "$lmp" -in "$here/inputs/restart.in" \
+    -var tag np$np -log log.restart$np -screen none
+  check "restart_continues_np$np" python3 "$here/compare_dumps.py" dyn_np$np.dump restarted_np$np.dump 1e-13
+done
+# a restart written on 2 ranks continues on 1
+cp mid_np2.restart mid_x.restart
+check "restart_np2_to_np1" mpirun -np 1 "$lmp" -in "$here/inputs/restart.in" -var tag x -log none -screen none
+check "restart_np2_to_np1_agrees" python3 "$here/compare_dumps.py" dyn_np2.dump restarted_x.dump 1e-11
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
