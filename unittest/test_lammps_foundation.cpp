@@ -62,6 +62,8 @@ void read_glass(Lmp &l, const std::string &pre = "")
   l.cmd("read_data " + GLASS);
 }
 
+const std::string PAIR_OK = "pair_style hypdiff kernel wendland/c4 neighbors 64";
+
 std::string error_of(const std::vector<std::string> &setup, const std::vector<std::string> &bad)
 {
   Lmp l;
@@ -317,6 +319,29 @@ TEST(State, SetDumpVariablesOnCustomProperties)
   EXPECT_NEAR(l.eval("c_rsum") / l.lmp->atom->natoms, 1.0, 0.01);
 }
 
+TEST(State, DataFileRoundTripOfFluidFields)
+{
+  const std::string file = "hypdiff_state_roundtrip.data";
+  double sum_u = 0.0;
+  {
+    Lmp w;
+    read_glass(w);
+    w.cmds({"fix fl all hypdiff/fluid static yes", PAIR_OK, "pair_coeff * *",
+            "variable uu atom 1.0+x*x", "set group all d_u v_uu", "run 0",
+            "compute p all property/atom d_u", "compute s all reduce sum c_p", "run 0",
+            "write_data " + file});
+    sum_u = w.eval("c_s");
+  }
+  Lmp r;
+  r.cmds({"units lj", "atom_style atomic",
+          "fix fl_STATE all property/atom d_u d_rho d_h ghost yes",
+          "read_data " + file + " fix fl_STATE NULL fl_STATE", "fix fl all hypdiff/fluid static yes",
+          PAIR_OK, "pair_coeff * *", "compute p all property/atom d_u",
+          "compute s all reduce sum c_p", "run 0"});
+  EXPECT_DOUBLE_EQ(r.eval("c_s"), sum_u);
+  std::remove(file.c_str());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Bad input: each gives a clear error naming the keyword and the allowed values
 // ---------------------------------------------------------------------------------------------
@@ -337,8 +362,6 @@ TEST_P(BadInputs, GiveAClearError)
   const std::string msg = error_of(setup, b.commands);
   EXPECT_NE(msg.find(b.expect), std::string::npos) << b.name << ": got '" << msg << "'";
 }
-
-const std::string PAIR_OK = "pair_style hypdiff kernel wendland/c4 neighbors 64";
 
 INSTANTIATE_TEST_SUITE_P(
     Errors, BadInputs,

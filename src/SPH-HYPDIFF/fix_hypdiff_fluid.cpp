@@ -39,7 +39,7 @@ FixHypDiffFluid::FixHypDiffFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
 
 FixHypDiffFluid::~FixHypDiffFluid()
 {
-  if (id_state && modify->get_fix_by_id(id_state)) modify->delete_fix(id_state);
+  if (owns_state && id_state && modify->get_fix_by_id(id_state)) modify->delete_fix(id_state);
   delete[] id_state;
 }
 
@@ -58,15 +58,27 @@ int FixHypDiffFluid::setmask()
 void FixHypDiffFluid::post_constructor()
 {
   int flag, cols;
-  const bool exists = atom->find_custom("u", flag, cols) >= 0 ||
-      atom->find_custom("rho", flag, cols) >= 0 || atom->find_custom("h", flag, cols) >= 0;
-  if (exists)
-    error->all(FLERR, "fix hypdiff/fluid: custom per-atom properties d_u, d_rho or d_h already exist");
   id_state = utils::strdup(std::string(id) + "_STATE");
-  modify->add_fix(fmt::format("{} all property/atom d_u d_rho d_h ghost yes", id_state));
+  const int nfound = (atom->find_custom("u", flag, cols) >= 0) +
+      (atom->find_custom("rho", flag, cols) >= 0) + (atom->find_custom("h", flag, cols) >= 0);
+  auto *existing = modify->get_fix_by_id(id_state);
+  if (existing && nfound == 3 && utils::strmatch(existing->style, "^property/atom$")) {
+    // defined by the user before read_data, so that a data file can carry u, rho, h:
+    //   fix <ID>_STATE all property/atom d_u d_rho d_h ghost yes
+    //   read_data file fix <ID>_STATE NULL <ID>_STATE   (write_data names the section so)
+    owns_state = false;
+  } else if (nfound > 0) {
+    error->all(FLERR, "fix hypdiff/fluid: custom per-atom property d_u, d_rho or d_h already exists "
+               "(define them only as 'fix {} all property/atom d_u d_rho d_h ghost yes')", id_state);
+  } else {
+    modify->add_fix(fmt::format("{} all property/atom d_u d_rho d_h ghost yes", id_state));
+    owns_state = true;
+  }
   index_u = atom->find_custom("u", flag, cols);
   index_rho = atom->find_custom("rho", flag, cols);
   index_h = atom->find_custom("h", flag, cols);
+  if (index_u < 0 || index_rho < 0 || index_h < 0 || flag != 1 || cols != 0)
+    error->all(FLERR, "fix hypdiff/fluid: d_u, d_rho, d_h must be per-atom double vectors");
 }
 
 double *FixHypDiffFluid::u() const { return atom->dvector[index_u]; }

@@ -36,6 +36,7 @@ class FixHypDiffFluid : public Fix {
 
  private:
   char *id_state = nullptr;    // ID of the internal fix property/atom
+  bool owns_state = false;     // false when the user defined it (before read_data)
   void check_masses();
 };
 
