@@ -58,12 +58,13 @@ run() {
      -log "$log" -screen none) || { echo "bench_density: run $name np=$np failed, see $log" >&2; exit 1; }
 }
 
-# last timing block of a log: steps atoms loop pair(avg) neighs/atom
+# last timing block of a log: steps atoms loop pair(avg) neighs/atom %CPU-use
 parse() {
   awk '/^Loop time of/ {loop=$4; procs=$6; steps=$9; atoms=$12}
        /^Pair +\|/ {split($0, f, "|"); pair=f[3]+0}
        /^Ave neighs\/atom/ {nb=$4}
-       END {print steps, atoms, loop, pair, nb, procs}' "$1"
+       /CPU use with/ {cpu=$1}
+       END {print steps, atoms, loop, pair, nb, cpu}' "$1"
 }
 diag() { grep '^BENCH_DIAG' "$1" | tail -1 | sed 's/^BENCH_DIAG //'; }
 field() { echo "$1" | tr ' ' '\n' | awk -F= -v k="$2" '$1 == k {print $2}'; }
@@ -99,29 +100,30 @@ CPU="$(awk -F': ' '/^model name/ {print $2; exit}' /proc/cpuinfo)"
   echo "- ours: \`pair_style hypdiff kernel wendland/c4 neighbors 64 gradient lesph|sph\`, fix hypdiff/fluid static no (cutoff auto, factor 1.3); rhosum: \`pair_style sph/rhosum 1\`, \`pair_coeff * * $H\` (H = (3*64/(4 pi n))^(1/3)); skin 0.3, no rebuilds during the timed run"
   echo "- times are wall-clock; us/particle-step = time / (particles x steps); Pair = avg over ranks of the Pair row of the timing breakdown; Loop = \"Loop time of\""
   echo
-  echo "| ranks | run | steps | Pair [s] | Loop [s] | Pair us/particle-step | Loop us/particle-step | Pair ratio ours/rhosum | Loop ratio ours/rhosum | list neighs/atom | inside support: mean [min, max] | inside / list | N_eff min/max |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| ranks | run | steps | Pair [s] | Loop [s] | Pair us/particle-step | Loop us/particle-step | Pair ratio ours/rhosum | Loop ratio ours/rhosum | list neighs/atom | inside support: mean [min, max] | inside / list | N_eff min/max | CPU use |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for np in $RANKS; do
-    read -r rs ra rl rp rnb _ < <(parse "$LOGS/rhosum_np${np}.log")
+    read -r rs ra rl rp rnb rcpu < <(parse "$LOGS/rhosum_np${np}.log")
     rd="$(diag "$LOGS/rhosum_np${np}.log")"
     rpus="$(awk -v t="$rp" -v n="$ra" -v s="$rs" 'BEGIN {printf "%.4f", 1e6*t/(n*s)}')"
     rlus="$(awk -v t="$rl" -v n="$ra" -v s="$rs" 'BEGIN {printf "%.4f", 1e6*t/(n*s)}')"
     for name in lesph sph; do
-      read -r s a l p nb _ < <(parse "$LOGS/${name}_np${np}.log")
+      read -r s a l p nb cpu < <(parse "$LOGS/${name}_np${np}.log")
       d="$(diag "$LOGS/${name}_np${np}.log")"
       awk -v np="$np" -v name="$name" -v s="$s" -v a="$a" -v l="$l" -v p="$p" -v nb="$nb" \
           -v rp="$rpus" -v rl="$rlus" -v cm="$(field "$d" count_mean)" -v c0="$(field "$d" count_min)" \
-          -v c1="$(field "$d" count_max)" -v n0="$(field "$d" nngb_min)" -v n1="$(field "$d" nngb_max)" \
+          -v c1="$(field "$d" count_max)" -v cpu="$cpu" -v n0="$(field "$d" nngb_min)" -v n1="$(field "$d" nngb_max)" \
           'BEGIN {pu = 1e6*p/(a*s); lu = 1e6*l/(a*s);
-                  printf "| %d | hypdiff gradient %s | %d | %.3f | %.3f | %.4f | %.4f | %.2f | %.2f | %.1f | %.2f [%d, %d] (r < 2h) | %.3f | %s / %s |\n",
-                         np, name, s, p, l, pu, lu, pu/rp, lu/rl, nb, cm, c0, c1, cm/nb, n0, n1}'
+                  printf "| %d | hypdiff gradient %s | %d | %.3f | %.3f | %.4f | %.4f | %.2f | %.2f | %.1f | %.2f [%d, %d] (r < 2h) | %.3f | %s / %s | %s |\n",
+                         np, name, s, p, l, pu, lu, pu/rp, lu/rl, nb, cm, c0, c1, cm/nb, n0, n1, cpu}'
     done
     awk -v np="$np" -v s="$rs" -v l="$rl" -v p="$rp" -v nb="$rnb" -v pu="$rpus" -v lu="$rlus" \
-        -v cm="$(field "$rd" inside_mean)" -v c0="$(field "$rd" inside_min)" -v c1="$(field "$rd" inside_max)" \
-        'BEGIN {printf "| %d | sph/rhosum | %d | %.3f | %.3f | %.4f | %.4f | 1 | 1 | %.1f | %.2f [%d, %d] (r < H) | %.3f | - |\n",
-                       np, s, p, l, pu, lu, nb, cm, c0, c1, cm/nb}'
+        -v cm="$(field "$rd" inside_mean)" -v c0="$(field "$rd" inside_min)" -v c1="$(field "$rd" inside_max)" -v cpu="$rcpu" \
+        'BEGIN {printf "| %d | sph/rhosum | %d | %.3f | %.3f | %.4f | %.4f | 1 | 1 | %.1f | %.2f [%d, %d] (r < H) | %.3f | - | %s |\n",
+                       np, s, p, l, pu, lu, nb, cm, c0, c1, cm/nb, cpu}'
   done
   echo
+  echo "CPU use: LAMMPS' \"% CPU use\" of the timed run (per rank); well below 100% means the ranks shared cores with other processes and the timings of that row are inflated."
   echo "Logs: bench/results/logs_density/. Inputs: bench/inputs/hypdiff_density.in, bench/inputs/sph_rhosum.in."
 } > "$RESULTS/density_vs_rhosum.md"
 

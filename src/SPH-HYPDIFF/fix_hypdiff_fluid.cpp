@@ -51,8 +51,9 @@ int FixHypDiffFluid::setmask()
 }
 
 /* ----------------------------------------------------------------------
-   the state fix has a fixed ID (<fix-ID>_STATE), so that after read_restart re-issuing this
-   fix re-creates it and LAMMPS restores its per-atom values from the restart file
+   the state fix has a fixed ID (<fix-ID>_STATE): after read_restart, re-issuing this fix
+   re-creates it and LAMMPS restores its per-atom values from the restart file; a user may also
+   define it before read_data (see below) so that a data file carries the fields
 ------------------------------------------------------------------------- */
 
 void FixHypDiffFluid::post_constructor()
@@ -74,11 +75,14 @@ void FixHypDiffFluid::post_constructor()
     modify->add_fix(fmt::format("{} all property/atom d_u d_rho d_h ghost yes", id_state));
     owns_state = true;
   }
-  index_u = atom->find_custom("u", flag, cols);
-  index_rho = atom->find_custom("rho", flag, cols);
-  index_h = atom->find_custom("h", flag, cols);
-  if (index_u < 0 || index_rho < 0 || index_h < 0 || flag != 1 || cols != 0)
-    error->all(FLERR, "fix hypdiff/fluid: d_u, d_rho, d_h must be per-atom double vectors");
+  int *index[3] = {&index_u, &index_rho, &index_h};
+  const char *names[3] = {"u", "rho", "h"};
+  for (int k = 0; k < 3; ++k) {
+    *index[k] = atom->find_custom(names[k], flag, cols);
+    if (*index[k] < 0 || flag != 1 || cols != 0)
+      error->all(FLERR, "fix hypdiff/fluid: d_{} must be a per-atom double vector (fix {})", names[k],
+                 id_state);
+  }
 }
 
 double *FixHypDiffFluid::u() const { return atom->dvector[index_u]; }

@@ -32,7 +32,8 @@ class FixHypDiffFluid : public Fix {
   double *h() const;
   int index_u = -1, index_rho = -1, index_h = -1;
 
-  bool static_particles = false;    // positions never change: geometry is computed once per run
+  bool static_particles = false;    // positions never change: geometry is recomputed only when
+                                    // the neighbour list is rebuilt (run setup)
 
  private:
   char *id_state = nullptr;    // ID of the internal fix property/atom

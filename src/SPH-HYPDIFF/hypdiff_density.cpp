@@ -76,10 +76,12 @@ HResult solve_h_smooth(const Kernel &k, const double *r, int n, double target, d
     if (!(Hn > lo && Hn < hi)) {
       // a Newton step outside the bracket: bisect, or test the cutoff itself if the upper end
       // has not been evaluated yet and the root may lie beyond it
-      if (!hi_checked && (Hn >= hi || dN <= 0.0)) Hn = Hmax;
-      else
+      if (!hi_checked && (Hn >= hi || dN <= 0.0)) {
+        Hn = Hmax;
+      } else {
         Hn = 0.5 * (lo + hi);
-      res.bisected = true;
+        res.bisected = true;
+      }
     }
     H = Hn;
   }

@@ -39,7 +39,7 @@ PairHypDiff::PairHypDiff(LAMMPS *lmp) : Pair(lmp)
   manybody_flag = 1;
   no_virial_fdotr_compute = 1;    // full neighbour list: forces are written to i only
   comm_forward = 6;
-  kernel = Kernel::from_name("wendland/c4");
+  reset_settings();
 }
 
 PairHypDiff::~PairHypDiff()
@@ -62,9 +62,32 @@ PairHypDiff::~PairHypDiff()
 
 void PairHypDiff::settings(int narg, char **arg)
 {
+  reset_settings();
   int iarg = 0;
   while (iarg < narg) parse_keyword(narg, arg, iarg);
+  finish_settings();
+}
+
+// a repeated pair_style command starts again from the defaults
+void PairHypDiff::reset_settings()
+{
+  kernel = Kernel::from_name("wendland/c4");
+  nngb_target = 64.0;
+  hdef = HDef::SMOOTH;
+  htol = 1e-6;
+  gradient = Gradient::LESPH;
+  self_correction = true;
+  cond_max = 1e3;
+  cut_auto = true;
+  cut_auto_factor = 1.3;
+}
+
+void PairHypDiff::finish_settings()
+{
   f_self = self_correction ? kernel.self_factor(nngb_target) : 1.0;
+  if (!(f_self > 0.0))
+    error->all(FLERR, "pair_style {}: the {} self-contribution factor is {} at {} neighbours; use "
+               "more neighbours or selfcorr no", force->pair_style, kernel.name(), f_self, nngb_target);
 }
 
 void PairHypDiff::parse_keyword(int narg, char **arg, int &iarg)
@@ -294,19 +317,12 @@ void PairHypDiff::density_pass()
       }
     }
     HResult hr;
-    if (hdef == HDef::SMOOTH)
+    if (hdef == HDef::SMOOTH) {
       hr = solve_h_smooth(kernel, rbuf.data(), n, nngb_target, htol, h[i], h_max, f_self);
-    else
-      hr = solve_h_count(rbuf.data(), n, static_cast<int>(nngb_target), h_max);
-    // the count solve reorders rbuf; masses are only needed with distances in step, so redo
-    if (hdef == HDef::COUNT) {
-      n = 0;
-      for (int jj = 0; jj < jnum; ++jj) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-        const double rsq = dx * dx + dy * dy + dz * dz;
-        if (rsq < cutsq_all) rbuf[n++] = std::sqrt(rsq);
-      }
+    } else {
+      // the count solve reorders its input: give it a copy, rbuf stays paired with mbuf
+      sbuf.assign(rbuf.begin(), rbuf.begin() + n);
+      hr = solve_h_count(sbuf.data(), n, static_cast<int>(nngb_target), h_max);
     }
     if (hr.status == HStatus::NEED_LARGER_CUTOFF) {
       if (!bad_cut) bad_cut = tag[i], need_h = hr.h_needed;
@@ -330,9 +346,9 @@ void PairHypDiff::density_pass()
   // needed support 2h vs the list: report the cutoff that would hold it (with 10% margin)
   HypDiffUtil::error_if_bad_atom(
       lmp, bad_cut, 2.2 * need_h, "pair hypdiff",
-      fmt::format("needs kernel support 2h beyond the neighbour cutoff {} (fewer than {} neighbours "
-                  "within it); set pair_style hypdiff 'cutoff' (or 'cutoff auto <factor>') to at "
-                  "least", cut_global, nngb_target));
+      fmt::format("needs kernel support 2h beyond the neighbour cutoff {} (neighbour number below "
+                  "{} within it); set pair_style {} 'cutoff' (or 'cutoff auto <factor>') to at "
+                  "least", cut_global, nngb_target, force->pair_style));
   HypDiffUtil::error_if_bad_atom(lmp, bad_conv, bad_conv_val, "pair hypdiff",
                                  "smoothing length did not converge; last neighbour number");
 }
@@ -353,24 +369,14 @@ void PairHypDiff::geometry_pass()
     }
     return;
   }
-  double **x = atom->x;
   const double *h = fluid->h();
   const double *rho = fluid->rho();
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    const int jnum = list->numneigh[i];
-    const double H = 2.0 * h[i];
-    const double Hsq = H * H;
     Mat3 Cinv = Mat3::Zero();
-    for (int jj = 0; jj < jnum; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-      const double rsq = rij.squaredNorm();
-      if (rsq >= Hsq || rsq == 0.0) continue;
-      const double r = std::sqrt(rsq);
+    for_each_in_support(i, 2.0 * h[i], [&](int j, const Vec3 &rij, double r) {
       add_correction_inverse(Cinv, mass_of(j) / rho[j], kernel.dw_dr(r, h[i]) / r, rij);
-    }
+    });
     const Correction c = invert_correction(Cinv, cond_max);
     pack_symmetric(c.C, cmat[i]);
     cond[i] = c.cond;
@@ -383,25 +389,16 @@ void PairHypDiff::geometry_pass()
 void PairHypDiff::difference_gradient(const double *f, int groupbit, bool corrected,
                                       double **grad) const
 {
-  double **x = atom->x;
   const int *mask = atom->mask;
   const double *h = fluid->h();
   const double *rho = fluid->rho();
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit)) continue;
-    const int *jlist = list->firstneigh[i];
-    const int jnum = list->numneigh[i];
-    const double Hsq = 4.0 * h[i] * h[i];
     Vec3 g = Vec3::Zero();
-    for (int jj = 0; jj < jnum; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-      const double rsq = rij.squaredNorm();
-      if (rsq >= Hsq || rsq == 0.0) continue;
-      const double r = std::sqrt(rsq);
+    for_each_in_support(i, 2.0 * h[i], [&](int j, const Vec3 &rij, double r) {
       add_difference_gradient(g, mass_of(j) / rho[j], f[j] - f[i], kernel.dw_dr(r, h[i]) / r, rij);
-    }
+    });
     if (corrected) g = unpack_symmetric(cmat[i]) * g;
     grad[i][0] = g(0), grad[i][1] = g(1), grad[i][2] = g(2);
   }
@@ -409,27 +406,18 @@ void PairHypDiff::difference_gradient(const double *f, int groupbit, bool correc
 
 void PairHypDiff::velocity_derivatives(double **v, int groupbit, bool corrected, double **out) const
 {
-  double **x = atom->x;
   const int *mask = atom->mask;
   const double *h = fluid->h();
   const double *rho = fluid->rho();
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit)) continue;
-    const int *jlist = list->firstneigh[i];
-    const int jnum = list->numneigh[i];
-    const double Hsq = 4.0 * h[i] * h[i];
     Mat3 M = Mat3::Zero();
     const Vec3 vi(v[i][0], v[i][1], v[i][2]);
-    for (int jj = 0; jj < jnum; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-      const double rsq = rij.squaredNorm();
-      if (rsq >= Hsq || rsq == 0.0) continue;
-      const double r = std::sqrt(rsq);
+    for_each_in_support(i, 2.0 * h[i], [&](int j, const Vec3 &rij, double r) {
       const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
       add_difference_gradient(M, mass_of(j) / rho[j], dv, kernel.dw_dr(r, h[i]) / r, rij);
-    }
+    });
     // rows of M are gradients of the components: the correction acts on the derivative index
     if (corrected) M = M * unpack_symmetric(cmat[i]);
     const Vec3 c = curl(M);

@@ -71,6 +71,10 @@ class PairHypDiff : public Pair {
   double mass_of(int i) const;
   class NeighList *neighbor_list() const { return list; }
 
+  // Calls f(j, r_ij, r) for every neighbour j of local atom i with 0 < r < H, r_ij = x_i - x_j.
+  // Every neighbour pass of the package is built on this one traversal.
+  template <class F> void for_each_in_support(int i, double H, F &&f) const;
+
  protected:
   double cut_global = 0.0;
   bool cut_auto = true;
@@ -78,8 +82,10 @@ class PairHypDiff : public Pair {
   int nmax = 0;
   enum CommStage { COMM_DENSITY, COMM_CMAT };
   CommStage comm_stage = COMM_DENSITY;
-  std::vector<double> rbuf, mbuf;
+  std::vector<double> rbuf, mbuf, sbuf;    // per-particle neighbour distances, masses, scratch
 
+  void reset_settings();
+  void finish_settings();
   void grow_arrays();
   void density_pass();
   void geometry_pass();
@@ -92,6 +98,25 @@ class PairHypDiff : public Pair {
 };
 
 }    // namespace LAMMPS_NS
+
+#include "atom.h"
+#include "hypdiff_geometry.h"
+#include "neigh_list.h"
+
+template <class F> void LAMMPS_NS::PairHypDiff::for_each_in_support(int i, double H, F &&f) const
+{
+  double **x = atom->x;
+  const int *jlist = list->firstneigh[i];
+  const int jnum = list->numneigh[i];
+  const double Hsq = H * H;
+  for (int jj = 0; jj < jnum; ++jj) {
+    const int j = jlist[jj] & NEIGHMASK;
+    const HypDiff::Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+    const double rsq = rij.squaredNorm();
+    if (rsq >= Hsq || rsq == 0.0) continue;
+    f(j, rij, std::sqrt(rsq));
+  }
+}
 
 #endif
 #endif

@@ -23,6 +23,8 @@ using namespace LAMMPS_NS;
 
 void PairHypDiffGlass::settings(int narg, char **arg)
 {
+  reset_settings();
+  csound = 1.0;
   int iarg = 0;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "csound") == 0) {
@@ -33,7 +35,7 @@ void PairHypDiffGlass::settings(int narg, char **arg)
     } else
       parse_keyword(narg, arg, iarg);
   }
-  f_self = self_correction ? kernel.self_factor(nngb_target) : 1.0;
+  finish_settings();
 }
 
 void PairHypDiffGlass::force_pass(int, int)
