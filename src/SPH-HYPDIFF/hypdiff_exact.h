@@ -157,7 +157,7 @@ struct ErrorNorms {
     sum_abs += weight * d;
     sum_sq += weight * d * d;
     sum_weight += weight;
-    if (!(d <= max_abs)) max_abs = d;    // also takes a NaN
+    if (d > max_abs || std::isnan(d)) max_abs = d;    // a NaN, once in, stays
     ++count;
   }
   void merge(const ErrorNorms &o)
@@ -165,7 +165,7 @@ struct ErrorNorms {
     sum_abs += o.sum_abs;
     sum_sq += o.sum_sq;
     sum_weight += o.sum_weight;
-    if (!(o.max_abs <= max_abs)) max_abs = o.max_abs;
+    if (o.max_abs > max_abs || std::isnan(o.max_abs)) max_abs = o.max_abs;
     count += o.count;
   }
   double l1() const { return sum_weight > 0.0 ? sum_abs / sum_weight : 0.0; }

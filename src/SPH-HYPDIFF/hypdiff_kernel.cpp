@@ -174,17 +174,7 @@ void Kernel::validate(const std::string &source) const
     throw std::runtime_error(source + ": self_correction a must be in [0,1)");
 }
 
-double Kernel::w(double r, double h) const
-{
-  const double H = 2.0 * h;
-  return shape(r / H) / (H * H * H);
-}
 
-double Kernel::dw_dr(double r, double h) const
-{
-  const double H = 2.0 * h;
-  return shape_derivative(r / H) / (H * H * H * H);
-}
 
 double Kernel::dw_dh(double r, double h) const
 {

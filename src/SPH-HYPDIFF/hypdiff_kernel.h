@@ -108,8 +108,16 @@ class Kernel {
   }
 
   static double support(double h) { return 2.0 * h; }
-  double w(double r, double h) const;
-  double dw_dr(double r, double h) const;
+  double w(double r, double h) const
+  {
+    const double iH = 0.5 / h;
+    return shape(r * iH) * iH * iH * iH;
+  }
+  double dw_dr(double r, double h) const
+  {
+    const double iH = 0.5 / h;
+    return shape_derivative(r * iH) * (iH * iH) * (iH * iH);
+  }
   // dW/dh at fixed r (used by the Newton iteration for h and by tests).
   double dw_dh(double r, double h) const;
   // W and dW/dr together, for the neighbour loops.

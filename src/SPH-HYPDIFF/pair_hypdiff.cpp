@@ -50,6 +50,8 @@ PairHypDiff::~PairHypDiff()
   memory->destroy(ncount);
   memory->destroy(hiter);
   memory->destroy(fallback);
+  memory->destroy(support_first);
+  memory->destroy(support_num);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -253,6 +255,10 @@ void PairHypDiff::grow_arrays()
   memory->destroy(ncount);
   memory->destroy(hiter);
   memory->destroy(fallback);
+  memory->destroy(support_first);
+  memory->destroy(support_num);
+  memory->create(support_first, nmax, "hypdiff:support_first");
+  memory->create(support_num, nmax, "hypdiff:support_num");
   memory->create(cmat, nmax, 6, "hypdiff:cmat");
   memory->create(cond, nmax, "hypdiff:cond");
   memory->create(nngb, nmax, "hypdiff:nngb");
@@ -298,6 +304,8 @@ void PairHypDiff::density_pass()
   const double h_max = 0.5 * cut_global;
 
   tagint bad_cut = 0, bad_conv = 0, bad_rho = 0;
+  support_j.clear();
+  support_r.clear();
   double need_h = 0.0, bad_rho_val = 0.0, bad_conv_val = 0.0;
 
   for (int ii = 0; ii < list->inum; ++ii) {
@@ -306,6 +314,7 @@ void PairHypDiff::density_pass()
     const int jnum = list->numneigh[i];
     rbuf.resize(jnum);
     mbuf.resize(jnum);
+    jbuf.resize(jnum);
     int n = 0;
     for (int jj = 0; jj < jnum; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -313,6 +322,7 @@ void PairHypDiff::density_pass()
       const double rsq = dx * dx + dy * dy + dz * dz;
       if (rsq < cutsq_all) {
         rbuf[n] = std::sqrt(rsq);
+        jbuf[n] = j;
         mbuf[n++] = mass_of(j);
       }
     }
@@ -332,11 +342,20 @@ void PairHypDiff::density_pass()
     h[i] = hr.h;
     nngb[i] = hr.nngb;
     hiter[i] = hr.bisected ? -hr.iterations : hr.iterations;
+    // keep the particles inside the support: every later pass over i's own support uses them
     const double H = 2.0 * hr.h;
+    support_first[i] = static_cast<int>(support_j.size());
     int inside = 0;
-    for (int k = 0; k < n; ++k) inside += (rbuf[k] < H);
+    for (int k = 0; k < n; ++k)
+      if (rbuf[k] < H) {
+        support_j.push_back(jbuf[k]);
+        support_r.push_back(rbuf[k]);
+        rbuf[inside] = rbuf[k];
+        mbuf[inside++] = mbuf[k];
+      }
+    support_num[i] = inside;
     ncount[i] = inside;
-    rho[i] = density_sum(kernel, rbuf.data(), mbuf.data(), n, mass_of(i), hr.h, f_self);
+    rho[i] = density_sum(kernel, rbuf.data(), mbuf.data(), inside, mass_of(i), hr.h, f_self);
     if (!(rho[i] > 0.0) || !std::isfinite(rho[i]) || !std::isfinite(h[i]))
       if (!bad_rho) bad_rho = tag[i], bad_rho_val = rho[i];
   }
@@ -374,7 +393,7 @@ void PairHypDiff::geometry_pass()
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     Mat3 Cinv = Mat3::Zero();
-    for_each_in_support(i, 2.0 * h[i], [&](int j, const Vec3 &rij, double r) {
+    for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
       add_correction_inverse(Cinv, mass_of(j) / rho[j], kernel.dw_dr(r, h[i]) / r, rij);
     });
     const Correction c = invert_correction(Cinv, cond_max);
@@ -396,7 +415,7 @@ void PairHypDiff::difference_gradient(const double *f, int groupbit, bool correc
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit)) continue;
     Vec3 g = Vec3::Zero();
-    for_each_in_support(i, 2.0 * h[i], [&](int j, const Vec3 &rij, double r) {
+    for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
       add_difference_gradient(g, mass_of(j) / rho[j], f[j] - f[i], kernel.dw_dr(r, h[i]) / r, rij);
     });
     if (corrected) g = unpack_symmetric(cmat[i]) * g;
@@ -414,7 +433,7 @@ void PairHypDiff::velocity_derivatives(double **v, int groupbit, bool corrected,
     if (!(mask[i] & groupbit)) continue;
     Mat3 M = Mat3::Zero();
     const Vec3 vi(v[i][0], v[i][1], v[i][2]);
-    for_each_in_support(i, 2.0 * h[i], [&](int j, const Vec3 &rij, double r) {
+    for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
       const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
       add_difference_gradient(M, mass_of(j) / rho[j], dv, kernel.dw_dr(r, h[i]) / r, rij);
     });
@@ -464,5 +483,6 @@ void PairHypDiff::unpack_forward_comm(int n, int first, double *buf)
 
 double PairHypDiff::memory_usage()
 {
-  return static_cast<double>(nmax) * (6 * sizeof(double) + 2 * sizeof(double) + 3 * sizeof(int));
+  return static_cast<double>(nmax) * (6 * sizeof(double) + 2 * sizeof(double) + 5 * sizeof(int)) +
+      static_cast<double>(support_j.capacity()) * (sizeof(int) + sizeof(double));
 }

@@ -74,6 +74,9 @@ class PairHypDiff : public Pair {
   // Calls f(j, r_ij, r) for every neighbour j of local atom i with 0 < r < H, r_ij = x_i - x_j.
   // Every neighbour pass of the package is built on this one traversal.
   template <class F> void for_each_in_support(int i, double H, F &&f) const;
+  // The same for H = 2 h_i, from the support list the density pass keeps (no search of the
+  // skin-inflated neighbour list, no square roots).
+  template <class F> void for_each_in_own_support(int i, F &&f) const;
 
  protected:
   double cut_global = 0.0;
@@ -82,7 +85,12 @@ class PairHypDiff : public Pair {
   int nmax = 0;
   enum CommStage { COMM_DENSITY, COMM_CMAT };
   CommStage comm_stage = COMM_DENSITY;
-  std::vector<double> rbuf, mbuf, sbuf;    // per-particle neighbour distances, masses, scratch
+  std::vector<double> rbuf, mbuf, sbuf;
+  std::vector<int> jbuf;
+  // own-support list of the last density pass: support_j/r[support_first[i] + k], k < support_num[i]
+  std::vector<int> support_j;
+  std::vector<double> support_r;
+  int *support_first = nullptr, *support_num = nullptr;    // per-particle neighbour distances, masses, scratch
 
   void reset_settings();
   void finish_settings();
@@ -115,6 +123,17 @@ template <class F> void LAMMPS_NS::PairHypDiff::for_each_in_support(int i, doubl
     const double rsq = rij.squaredNorm();
     if (rsq >= Hsq || rsq == 0.0) continue;
     f(j, rij, std::sqrt(rsq));
+  }
+}
+
+template <class F> void LAMMPS_NS::PairHypDiff::for_each_in_own_support(int i, F &&f) const
+{
+  double **x = atom->x;
+  const int first = support_first[i], num = support_num[i];
+  for (int k = first; k < first + num; ++k) {
+    const int j = support_j[k];
+    const HypDiff::Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+    f(j, rij, support_r[k]);
   }
 }
 
