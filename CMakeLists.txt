@@ -59,7 +59,8 @@ target_include_directories(lammps PUBLIC $<BUILD_INTERFACE:${SPH_HYPDIFF_DIR}>)
 target_link_libraries(lammps PUBLIC Eigen3::Eigen)
 # The pure physics functions are compiled once more, alone, for tests that need no LAMMPS instance.
 add_library(sphhypdiff_physics STATIC
-  ${SPH_HYPDIFF_DIR}/hypdiff_kernel.cpp ${SPH_HYPDIFF_DIR}/hypdiff_density.cpp)
+  ${SPH_HYPDIFF_DIR}/hypdiff_kernel.cpp ${SPH_HYPDIFF_DIR}/hypdiff_density.cpp
+  ${SPH_HYPDIFF_DIR}/hypdiff_exact.cpp)
 target_include_directories(sphhypdiff_physics PUBLIC ${SPH_HYPDIFF_DIR})
 target_link_libraries(sphhypdiff_physics PUBLIC Eigen3::Eigen)
 

@@ -4,10 +4,11 @@ find_package(GTest REQUIRED)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-foreach(t kernel density geometry)
+foreach(t kernel density geometry exact limiter)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE sphhypdiff_physics GTest::gtest GTest::gtest_main)
-  target_compile_definitions(test_${t} PRIVATE SPH_HYPDIFF_POTENTIALS="${SPH_HYPDIFF_POTENTIALS}")
+  target_compile_definitions(test_${t} PRIVATE SPH_HYPDIFF_POTENTIALS="${SPH_HYPDIFF_POTENTIALS}"
+                            SPH_HYPDIFF_TEST_DATA="${TEST_DATA}")
   add_test(NAME unit_${t} COMMAND test_${t})
 endforeach()
 

@@ -155,7 +155,8 @@ TEST(TelegraphReference, AgreesWithPython)
       FAIL() << "unknown kind " << r.kind;
     }
     const double err = std::fabs(got - want);
-    // target 1e-6; the reference's own Simpson sums are good to ~1e-12
+    // target 1e-6. What remains is the reference's own error: its 2000-interval Simpson sums
+    // converge to our values (~5e-10 off at lambda t = 500, < 1e-11 at lambda t <= 50)
     EXPECT_LT(err, 1e-9) << r.kind << " row with value " << want << " got " << got;
     worst[r.kind] = std::max(worst[r.kind], err);
     ++count[r.kind];
@@ -270,8 +271,8 @@ TEST(TelegraphStep, SatisfiesTelegraphEquation)
       const double stt = (S(x, t + h) - 2.0 * s0 + S(x, t - h)) / (h * h);
       const double st = (S(x, t + h) - S(x, t - h)) / (2.0 * h);
       const double sxx = (S(x + h, t) - 2.0 * s0 + S(x - h, t)) / (h * h);
-      const double scale = std::fabs(st) + std::fabs(kappa * sxx) + 1e-3;
-      EXPECT_NEAR(tau * stt + st - kappa * sxx, 0.0, 1e-5 * scale / 1e-3)
+      const double scale = std::fabs(st) + std::fabs(kappa * sxx);    // ~0.02-0.3 here
+      EXPECT_NEAR(tau * stt + st - kappa * sxx, 0.0, 2e-6 * scale)
           << "t=" << t << " x=" << x;
     }
 }

@@ -19,8 +19,9 @@
 
    The integrand is a bump of width ~ 1/sqrt(lambda t) about p = 0 and is negligible once
    lambda t (1 - cos p) > 60 (e^-60 ~ 1e-26), so the integral is cut there and done by composite
-   16-point Gauss-Legendre on panels no wider than min(pi/16, 1/sqrt(lambda t)): ~100-180 Bessel
-   evaluations per call whatever lambda t is, and converged to ~1e-15.
+   16-point Gauss-Legendre on panels no wider than min(pi/16, 1/sqrt(lambda t)): at most ~200
+   Bessel evaluations (2-4 us) per call whatever lambda t is, converged to ~1e-14 (checked against
+   a 64x finer quadrature).
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_HYPDIFF_EXACT_H
@@ -45,8 +46,9 @@ double bessel_i1e(double z);
 // Above this lambda t the step response is replaced by its parabolic limit erf(x/sqrt(4 kappa t)).
 // The scaled evaluation never overflows, so this switch is not needed for safety; it is set where
 // the hyperbolic correction itself is negligible. That correction is O(tau/t): the measured
-// max_x |S - erf| is ~0.04/(lambda t) (4e-6 at lambda t = 1e4, so switching there, as first
-// proposed, would miss the 1e-6 target), and at lambda t = 1e8 it is ~4e-10.
+// max_x |S - erf| is 0.081/(lambda t) (8e-6 at lambda t = 1e4, so switching there would miss a
+// 1e-6 target; erf with the shifted time t - tau is no better), and at lambda t = 1e8 it is 8e-10.
+// Below the switch the cost per call does not grow with lambda t.
 constexpr double TELEGRAPH_PARABOLIC_LAMBDA_T = 1.0e8;
 
 // Parabolic step response erf(x / sqrt(4 kappa t)); sign(x) for t <= 0 or kappa <= 0.
@@ -64,7 +66,8 @@ double telegraph_step_response(double x, double t, double kappa, double tau);
 // [0, pi/2] (in x it has a (vt-|x|)^{3/2} term at the front), with the exact derivative
 // dS/dq0 = t g(q0) for cubic Hermite interpolation; the front jump is applied exactly. The table
 // covers q0 up to the same cut as the quadrature; beyond it S is constant to ~1e-26. With the
-// default 1025 nodes it matches telegraph_step_response to ~1e-13.
+// default 1025 nodes it matches telegraph_step_response to 1e-14 (lambda t ~ 1) .. 4e-11
+// (lambda t >~ 100); building it costs ~1 ms, a lookup ~10 ns (a direct call 2-4 us).
 class TelegraphStepTable {
  public:
   TelegraphStepTable(double t, double kappa, double tau, int nodes = 1025);
