@@ -240,10 +240,6 @@ double PairHypDiff::init_one(int, int)
 
 /* ---------------------------------------------------------------------- */
 
-double PairHypDiff::mass_of(int i) const
-{
-  return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
-}
 
 void PairHypDiff::grow_arrays()
 {

@@ -18,6 +18,7 @@ PairStyle(hypdiff,PairHypDiff);
 #ifndef LMP_PAIR_HYPDIFF_H
 #define LMP_PAIR_HYPDIFF_H
 
+#include "atom.h"
 #include "hypdiff_kernel.h"
 #include "pair.h"
 
@@ -68,7 +69,7 @@ class PairHypDiff : public Pair {
   void difference_gradient(const double *f, int groupbit, bool corrected, double **grad) const;
   // Velocity gradient tensor; writes div v, curl v (4 columns). v must be valid for ghosts.
   void velocity_derivatives(double **v, int groupbit, bool corrected, double **out) const;
-  double mass_of(int i) const;
+  double mass_of(int i) const { return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]; }
   class NeighList *neighbor_list() const { return list; }
 
   // Calls f(j, r_ij, r) for every neighbour j of local atom i with 0 < r < H, r_ij = x_i - x_j.
