@@ -434,6 +434,21 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"glass_negative_csound",
                  {"fix fl all hypdiff/fluid", "pair_style hypdiff/glass csound -1"},
                  "pair_style hypdiff/glass csound must be > 0"},
+        BadInput{"newton_pair_off",
+                 {"newton off on", "fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff * *", "run 0"},
+                 "requires newton pair on"},
+        BadInput{"stats_takes_no_args", {"compute st all hypdiff/stats rho"},
+                 "compute hypdiff/stats takes no arguments"},
+        BadInput{"gradient_bad_operator",
+                 {"fix fl all hypdiff/fluid", "compute g all hypdiff/gradient d_u operator isph"},
+                 "operator must be pair, sph or lesph, got 'isph'"},
+        BadInput{"atom_compute_no_fields", {"compute a all hypdiff/atom"},
+                 "Illegal compute hypdiff/atom command: missing argument"},
+        BadInput{"compute_invoked_on_stale_step",
+                 {"fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff * *",
+                  "compute st all hypdiff/stats", "run 0", "reset_timestep 5",
+                  "variable q equal c_st[1]", "print $q"},
+                 "invoked on step 5, but pair hypdiff last ran on step 0"},
         BadInput{"compute_without_engine",
                  {"fix fl all hypdiff/fluid", "pair_style zero 2.0", "pair_coeff * *",
                   "compute st all hypdiff/stats", "run 0"},
@@ -474,6 +489,15 @@ TEST(InvalidState, NonFiniteDensityNamesTheAtom)
     msg = e.what();
   }
   EXPECT_NE(msg.find("atom 7"), std::string::npos) << msg;
+}
+
+TEST(InvalidState, TwoDimensionsAreRefused)
+{
+  const std::string msg = error_of(
+      {"units lj", "dimension 2", "atom_style atomic", "boundary p p p", "region b block 0 4 0 4 -0.5 0.5",
+       "create_box 1 b", "create_atoms 1 random 16 1 b", "mass 1 1.0"},
+      {"fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff * *", "run 0"});
+  EXPECT_NE(msg.find("requires dimension 3"), std::string::npos) << msg;
 }
 
 int main(int argc, char **argv)

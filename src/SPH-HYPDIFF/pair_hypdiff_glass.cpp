@@ -16,6 +16,7 @@
 #include "fix_hypdiff_fluid.h"
 #include "neigh_list.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -40,29 +41,20 @@ void PairHypDiffGlass::settings(int narg, char **arg)
 
 void PairHypDiffGlass::force_pass(int, int)
 {
-  double **x = atom->x;
   double **f = atom->f;
   const double *h = fluid->h();
   const double *rho = fluid->rho();
   const double c2 = csound * csound;
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    const int jnum = list->numneigh[i];
-    const double Hi = 2.0 * h[i];
     double fx = 0.0, fy = 0.0, fz = 0.0;
-    for (int jj = 0; jj < jnum; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const double Hj = 2.0 * h[j];
-      const double Hmax = Hi > Hj ? Hi : Hj;
-      if (rsq >= Hmax * Hmax || rsq == 0.0) continue;
-      const double r = std::sqrt(rsq);
+    // a pair interacts while either support holds the other particle: r < max(H_i, H_j)
+    for_each_in_support(i, cut_global, [&](int j, const HypDiff::Vec3 &rij, double r) {
+      if (r >= 2.0 * std::max(h[i], h[j])) return;
       const double dw = 0.5 * (kernel.dw_dr(r, h[i]) + kernel.dw_dr(r, h[j]));
       const double s = -mass_of(j) * c2 * (1.0 / rho[i] + 1.0 / rho[j]) * dw / r;
-      fx += s * dx, fy += s * dy, fz += s * dz;
-    }
+      fx += s * rij(0), fy += s * rij(1), fz += s * rij(2);
+    });
     const double mi = mass_of(i);
     f[i][0] += mi * fx, f[i][1] += mi * fy, f[i][2] += mi * fz;
   }
