@@ -276,4 +276,89 @@ double gaussian_pulse_exact_periodic(double x, double y, double z, double t, dou
       periodic_gaussian_1d(y - yc, sigma0, Ly) * periodic_gaussian_1d(z - zc, sigma0, Lz);
 }
 
+// ---------------------------------------------------------------- hyperbolic pulse profile
+
+TelegraphGaussianProfile::TelegraphGaussianProfile(double t, double kappa, double tau,
+                                                   double sigma0, double L, int nodes) :
+    t_(t), kappa_(kappa), sigma0_(sigma0), L_(L)
+{
+  if (nodes < 3) throw std::invalid_argument("TelegraphGaussianProfile needs at least 3 nodes");
+  if (!(sigma0 > 0.0)) throw std::invalid_argument("TelegraphGaussianProfile needs sigma0 > 0");
+  const TelegraphStepTable S(t, kappa, tau);
+  parabolic_ = S.parabolic() || !(t > 0.0) || !(kappa > 0.0);
+  if (parabolic_) return;
+  const double vt = std::sqrt(kappa / tau) * t;
+  range_ = 8.0 * sigma0 + vt;
+  dx_ = 2.0 * range_ / (nodes - 1);
+  g_.resize(nodes);
+  const double smax = 8.0 * sigma0, s2 = sigma0 * sigma0;
+  auto integrate = [&](double a, double b, double d) {
+    // 16-point Gauss-Legendre on panels no wider than sigma0/2
+    static const double x16[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,
+                                  0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
+                                  0.9445750230732326, 0.9894009349916499};
+    static const double w16[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
+                                  0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
+                                  0.0622535239386479, 0.0271524594117541};
+    if (!(b > a)) return 0.0;
+    const int panels = std::max(1, static_cast<int>(std::ceil((b - a) / (0.5 * sigma0))));
+    const double w = (b - a) / panels;
+    double sum = 0.0;
+    for (int p = 0; p < panels; ++p) {
+      const double c = a + (p + 0.5) * w, hw = 0.5 * w;
+      for (int k = 0; k < 8; ++k)
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+          const double s = c + sgn * hw * x16[k];
+          const double dg0 = -s / s2 * std::exp(-0.5 * s * s / s2);
+          sum += hw * w16[k] * dg0 * S(d - s);
+        }
+    }
+    return sum;
+  };
+  for (int n = 0; n < nodes; ++n) {
+    const double d = -range_ + n * dx_;
+    // split [-smax, smax] at the two fronts
+    double cuts[4] = {-smax, d - vt, d + vt, smax};
+    std::sort(cuts + 1, cuts + 3);
+    double sum = 0.0;
+    double lo = -smax;
+    for (int k = 1; k < 4; ++k) {
+      const double hi = std::min(std::max(cuts[k], -smax), smax);
+      sum += integrate(lo, hi, d);
+      lo = std::max(lo, hi);
+    }
+    g_[n] = 0.5 * sum;
+  }
+}
+
+double TelegraphGaussianProfile::single(double d) const
+{
+  if (parabolic_) {
+    const double s2 = sigma0_ * sigma0_ + 2.0 * std::max(kappa_, 0.0) * std::max(t_, 0.0);
+    return sigma0_ / std::sqrt(s2) * std::exp(-0.5 * d * d / s2);
+  }
+  if (!(std::fabs(d) < range_)) return 0.0;
+  const double f = (d + range_) / dx_;
+  const int k = std::min(static_cast<int>(f), static_cast<int>(g_.size()) - 2);
+  const double w = f - k;
+  return (1.0 - w) * g_[k] + w * g_[k + 1];
+}
+
+double TelegraphGaussianProfile::operator()(double d) const
+{
+  if (!(L_ > 0.0)) return single(d);
+  // all images within reach of the profile (parabolic: within 40 widths)
+  const double reach = parabolic_
+      ? 40.0 * std::sqrt(sigma0_ * sigma0_ + 2.0 * std::max(kappa_, 0.0) * std::max(t_, 0.0))
+      : range_;
+  const double d0 = std::remainder(d, L_);
+  double sum = 0.0;
+  const int kmax = static_cast<int>(std::ceil(reach / L_)) + 1;
+  for (int k = -kmax; k <= kmax; ++k) {
+    const double dk = d0 + k * L_;
+    if (std::fabs(dk) < reach) sum += single(dk);
+  }
+  return sum;
+}
+
 }    // namespace HypDiff

@@ -137,6 +137,27 @@ double gaussian_pulse_exact(double x, double y, double z, double t, double kappa
 double gaussian_pulse_exact_periodic(double x, double y, double z, double t, double kappa,
                                      double sigma0, double u0, double A, double xc, double yc,
                                      double zc, double Lx, double Ly, double Lz);
+// Hyperbolic (telegraph) counterpart of the pulse along its field axis: the 1D profile g(d, t)
+// that starts as exp(-d^2/(2 sigma0^2)) with zero flux. The step response S of a unit step at s
+// is (1 + S(d - s))/2, so g = (1/2) int g0'(s) S(d - s, t) ds (int g0' = 0). Tabulated on
+// `nodes` points over |d| < 8 sigma0 + vt (where g is non-zero) by 16-point Gauss-Legendre panels
+// no wider than sigma0/2, split at the fronts s = d -+ vt where S jumps; read by linear
+// interpolation (error ~1e-6 of the amplitude at the defaults). With L > 0 the images
+// d + k L are summed. tau <= 0 (or lambda t beyond the parabolic switch) gives the exact
+// parabolic profile (sigma0/sigma) exp(-d^2/(2 sigma^2)), sigma^2 = sigma0^2 + 2 kappa t.
+class TelegraphGaussianProfile {
+ public:
+  TelegraphGaussianProfile(double t, double kappa, double tau, double sigma0, double L,
+                           int nodes = 4097);
+  double operator()(double d) const;
+
+ private:
+  double t_, kappa_, sigma0_, L_, range_ = 0.0, dx_ = 0.0;
+  bool parabolic_ = false;
+  std::vector<double> g_;
+  double single(double d) const;    // no images
+};
+
 // sum_k exp(-(d + k L)^2 / (2 sigma^2)) over all integers k (exp(-d^2/(2 sigma^2)) if L <= 0).
 double periodic_gaussian_1d(double d, double sigma, double L);
 

@@ -219,6 +219,9 @@ void PairHypDiff::init_style()
   if (force->newton_pair == 0)
     error->all(FLERR, "pair_style {} requires newton pair on", force->pair_style);
   neighbor->add_request(this, NeighConst::REQ_FULL);
+  // physics modules set these again in their init(), which runs after this one
+  ghost_cmat_requested = false;
+  correction_requested = false;
 }
 
 /* ----------------------------------------------------------------------
@@ -375,7 +378,7 @@ void PairHypDiff::density_pass()
 void PairHypDiff::geometry_pass()
 {
   const int nlocal = atom->nlocal;
-  if (gradient == Gradient::SPH) {
+  if (gradient == Gradient::SPH && !correction_requested) {
     const Mat3 I = Mat3::Identity();
     for (int i = 0; i < nlocal; ++i) {
       pack_symmetric(I, cmat[i]);

@@ -63,6 +63,10 @@ class PairHypDiff : public Pair {
   bigint geometry_evaluations = 0;  // how many times passes 1-2 ran (static mode: once per run)
 
   class FixHypDiffFluid *fluid = nullptr;
+  // set by physics modules in their init(): C_j of ghost atoms is needed (LESPH pair gradients),
+  // and C_i is wanted even with gradient sph (linear-exact reconstruction gradients)
+  bool ghost_cmat_requested = false;
+  bool correction_requested = false;
 
   // sum_j V_j (f_j - f_i) grad_i W_ij(h_i), times C_i if corrected, for local atoms in groupbit.
   // f must be valid for ghosts.
@@ -99,7 +103,7 @@ class PairHypDiff : public Pair {
   void density_pass();
   void geometry_pass();
   virtual void force_pass(int /*eflag*/, int /*vflag*/) {}
-  virtual bool needs_ghost_cmat() const { return false; }
+  virtual bool needs_ghost_cmat() const { return ghost_cmat_requested; }
   // parses one keyword of the engine at arg[iarg] and advances iarg; derived styles parse their
   // own keywords first and list them in extra_keywords() for the error message
   void parse_keyword(int narg, char **arg, int &iarg);

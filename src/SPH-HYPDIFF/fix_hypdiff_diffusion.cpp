@@ -1,0 +1,817 @@
+/* ----------------------------------------------------------------------
+   SPH-HYPDIFF: fix hypdiff/diffusion (see the header and doc/fix_hypdiff_diffusion.rst).
+------------------------------------------------------------------------- */
+
+#include "fix_hypdiff_diffusion.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_hypdiff_fluid.h"
+#include "force.h"
+#include "hypdiff_limiter.h"
+#include "hypdiff_lmp_util.h"
+#include "input.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "output.h"
+#include "pair_hypdiff.h"
+#include "update.h"
+#include "variable.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using namespace HypDiff;
+
+static constexpr const char *KEYWORDS =
+    "field, kappa_par, kappa_perp, tau, speed, mode, align, bzero, bmin, every, recon, "
+    "recon_gradient, dtensor, volume, alpha, beta, vdiss, gamma, epsilon, courant, "
+    "courant_parabolic, dtreset";
+
+/* ---------------------------------------------------------------------- */
+
+FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
+{
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 8;
+  global_freq = 1;
+  extscalar = 0;
+  extvector = 0;
+  comm_forward = 7;
+  bfield_name = "B";
+
+  auto need = [&](int iarg, int n, const char *kw) {
+    if (iarg + n > narg) utils::missing_cmd_args(FLERR, std::string("fix hypdiff/diffusion ") + kw, error);
+  };
+  auto choice = [&](const char *kw, const char *val, std::initializer_list<const char *> allowed) {
+    int k = 0;
+    for (const char *a : allowed) {
+      if (strcmp(val, a) == 0) return k;
+      ++k;
+    }
+    std::string list;
+    for (const char *a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+    error->all(FLERR, "fix hypdiff/diffusion {}: unknown value '{}' (allowed: {})", kw, val, list);
+    return -1;
+  };
+
+  int iarg = 3;
+  while (iarg < narg) {
+    const char *kw = arg[iarg];
+    if (strcmp(kw, "field") == 0) {
+      need(iarg, 2, kw);
+      field_name = utils::strmatch(arg[iarg + 1], "^d_") ? arg[iarg + 1] + 2 : arg[iarg + 1];
+      iarg += 2;
+    } else if (strcmp(kw, "kappa_par") == 0) {
+      need(iarg, 2, kw);
+      parse_param(kpar_p, arg[iarg + 1], kw);
+      iarg += 2;
+    } else if (strcmp(kw, "kappa_perp") == 0) {
+      need(iarg, 2, kw);
+      parse_param(kperp_p, arg[iarg + 1], kw);
+      iarg += 2;
+    } else if (strcmp(kw, "tau") == 0) {
+      need(iarg, 2, kw);
+      parse_param(tau_p, arg[iarg + 1], kw);
+      iarg += 2;
+    } else if (strcmp(kw, "speed") == 0) {
+      need(iarg, 2, kw);
+      parse_param(speed_p, arg[iarg + 1], kw);
+      iarg += 2;
+    } else if (strcmp(kw, "mode") == 0) {
+      need(iarg, 2, kw);
+      mode = choice(kw, arg[iarg + 1], {"hyperbolic", "parabolic"}) == 0 ? Mode::HYPERBOLIC
+                                                                          : Mode::PARABOLIC;
+      iarg += 2;
+    } else if (strcmp(kw, "align") == 0) {
+      need(iarg, 2, kw);
+      const int c = choice(kw, arg[iarg + 1], {"field", "fixed", "isotropic"});
+      if (c == 0) {
+        need(iarg, 3, "align field");
+        align = Align::FIELD;
+        bfield_name = utils::strmatch(arg[iarg + 2], "^d2_") ? arg[iarg + 2] + 3 : arg[iarg + 2];
+        iarg += 3;
+      } else if (c == 1) {
+        need(iarg, 5, "align fixed");
+        align = Align::FIXED;
+        for (int d = 0; d < 3; ++d) fixed_dir(d) = utils::numeric(FLERR, arg[iarg + 2 + d], false, lmp);
+        if (!(fixed_dir.norm() > 0.0))
+          error->all(FLERR, "fix hypdiff/diffusion align fixed: the direction must be non-zero");
+        fixed_dir.normalize();
+        iarg += 5;
+      } else {
+        align = Align::ISOTROPIC;
+        iarg += 2;
+      }
+    } else if (strcmp(kw, "bzero") == 0) {
+      need(iarg, 2, kw);
+      zero_rule = choice(kw, arg[iarg + 1], {"none", "isotropic"}) == 0 ? ZeroFieldRule::NONE
+                                                                        : ZeroFieldRule::ISOTROPIC;
+      iarg += 2;
+    } else if (strcmp(kw, "bmin") == 0) {
+      need(iarg, 2, kw);
+      bmin = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(bmin >= 0.0)) error->all(FLERR, "fix hypdiff/diffusion bmin must be >= 0");
+      iarg += 2;
+    } else if (strcmp(kw, "every") == 0) {
+      need(iarg, 2, kw);
+      every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (every < 1) error->all(FLERR, "fix hypdiff/diffusion every must be >= 1");
+      iarg += 2;
+    } else if (strcmp(kw, "recon") == 0) {
+      need(iarg, 2, kw);
+      recon = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(kw, "recon_gradient") == 0) {
+      need(iarg, 2, kw);
+      recon_lesph = choice(kw, arg[iarg + 1], {"lesph", "sph"}) == 0;
+      iarg += 2;
+    } else if (strcmp(kw, "dtensor") == 0) {
+      need(iarg, 2, kw);
+      pair_average = choice(kw, arg[iarg + 1], {"pair", "own"}) == 0;
+      iarg += 2;
+    } else if (strcmp(kw, "volume") == 0) {
+      need(iarg, 2, kw);
+      volume_j = choice(kw, arg[iarg + 1], {"rhoj", "rhoi"}) == 0;
+      iarg += 2;
+    } else if (strcmp(kw, "alpha") == 0) {
+      need(iarg, 2, kw);
+      alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(alpha >= 0.0)) error->all(FLERR, "fix hypdiff/diffusion alpha must be >= 0");
+      iarg += 2;
+    } else if (strcmp(kw, "beta") == 0) {
+      need(iarg, 2, kw);
+      beta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(beta >= 0.0)) error->all(FLERR, "fix hypdiff/diffusion beta must be >= 0");
+      iarg += 2;
+    } else if (strcmp(kw, "vdiss") == 0) {
+      need(iarg, 2, kw);
+      const int c = choice(kw, arg[iarg + 1], {"min", "sound", "signal"});
+      speed_rule = c == 0 ? SpeedRule::MIN : (c == 1 ? SpeedRule::SOUND : SpeedRule::SIGNAL);
+      iarg += 2;
+    } else if (strcmp(kw, "gamma") == 0) {
+      need(iarg, 2, kw);
+      gamma = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(gamma > 1.0)) error->all(FLERR, "fix hypdiff/diffusion gamma must be > 1");
+      iarg += 2;
+    } else if (strcmp(kw, "epsilon") == 0) {
+      need(iarg, 2, kw);
+      epsilon = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(epsilon > 0.0)) error->all(FLERR, "fix hypdiff/diffusion epsilon must be > 0");
+      iarg += 2;
+    } else if (strcmp(kw, "courant") == 0) {
+      need(iarg, 2, kw);
+      courant = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(courant > 0.0)) error->all(FLERR, "fix hypdiff/diffusion courant must be > 0");
+      iarg += 2;
+    } else if (strcmp(kw, "courant_parabolic") == 0) {
+      need(iarg, 2, kw);
+      courant_parabolic = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(courant_parabolic > 0.0))
+        error->all(FLERR, "fix hypdiff/diffusion courant_parabolic must be > 0");
+      iarg += 2;
+    } else if (strcmp(kw, "dtreset") == 0) {
+      need(iarg, 2, kw);
+      dtreset = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else
+      error->all(FLERR, "Unknown fix hypdiff/diffusion keyword '{}' (allowed: {})", kw, KEYWORDS);
+  }
+
+  if (!kpar_p.given) error->all(FLERR, "fix hypdiff/diffusion: keyword kappa_par is required");
+  if (mode == Mode::HYPERBOLIC) {
+    if (tau_p.given == speed_p.given)
+      error->all(FLERR, "fix hypdiff/diffusion mode hyperbolic needs exactly one of tau or speed");
+  } else if (tau_p.given || speed_p.given) {
+    error->all(FLERR, "fix hypdiff/diffusion mode parabolic takes no tau or speed (tau = 0)");
+  }
+  if (align == Align::ISOTROPIC && kperp_p.given)
+    error->all(FLERR, "fix hypdiff/diffusion align isotropic: kappa_perp is not used (D = kappa_par I)");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::parse_param(Param &p, const char *arg, const char *keyword)
+{
+  p.given = true;
+  if (utils::strmatch(arg, "^v_")) {
+    p.var = arg + 2;
+  } else {
+    p.value = utils::numeric(FLERR, arg, false, lmp);
+    const bool positive_needed = strcmp(keyword, "tau") == 0 || strcmp(keyword, "speed") == 0;
+    if (positive_needed ? !(p.value > 0.0) : !(p.value >= 0.0))
+      error->all(FLERR, "fix hypdiff/diffusion {} must be {} (got {})", keyword,
+                 positive_needed ? "> 0" : ">= 0", p.value);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixHypDiffDiffusion::~FixHypDiffDiffusion()
+{
+  if (owns_flux && id_flux && modify->get_fix_by_id(id_flux)) modify->delete_fix(id_flux);
+  delete[] id_flux;
+  memory->destroy(grad_u);
+  memory->destroy(gflux);
+  memory->destroy(dten);
+  memory->destroy(vdiss);
+  memory->destroy(kpar);
+  memory->destroy(kperp);
+  memory->destroy(tau);
+  memory->destroy(dudt);
+}
+
+int FixHypDiffDiffusion::setmask()
+{
+  int mask = INITIAL_INTEGRATE | POST_FORCE | FINAL_INTEGRATE;
+  if (dtreset) mask |= END_OF_STEP;
+  return mask;
+}
+
+/* ----------------------------------------------------------------------
+   the flux array d2_flux_<field> lives in fix property/atom <ID>_FLUX, created here unless
+   re-created by a restart (same ID: LAMMPS restores its values) or defined by the user
+------------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::post_constructor()
+{
+  int flag, cols;
+  id_flux = utils::strdup(std::string(id) + "_FLUX");
+  const std::string fluxname = "flux_" + field_name;
+  const int found = atom->find_custom(fluxname.c_str(), flag, cols);
+  auto *existing = modify->get_fix_by_id(id_flux);
+  if (existing && found >= 0 && utils::strmatch(existing->style, "^property/atom$")) {
+    owns_flux = false;
+  } else if (found >= 0) {
+    error->all(FLERR, "fix hypdiff/diffusion: custom property d2_{} already exists (two channels "
+               "diffusing the same field?)", fluxname);
+  } else {
+    modify->add_fix(fmt::format("{} all property/atom d2_{} 3 ghost yes", id_flux, fluxname));
+    owns_flux = true;
+  }
+  index_flux = atom->find_custom(fluxname.c_str(), flag, cols);
+  if (index_flux < 0 || flag != 1 || cols != 3)
+    error->all(FLERR, "fix hypdiff/diffusion: d2_{} must be a per-atom double array with 3 columns",
+               fluxname);
+}
+
+double *FixHypDiffDiffusion::field() const { return atom->dvector[index_field]; }
+double **FixHypDiffDiffusion::flux() const { return atom->darray[index_flux]; }
+
+double FixHypDiffDiffusion::effective_alpha() const
+{
+  if (alpha >= 0.0) return alpha;
+  if (mode == Mode::PARABOLIC) return 0.0;
+  return recon ? 1.0 : 0.5;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::init()
+{
+  auto fluids = modify->get_fix_by_style("^hypdiff/fluid$");
+  if (fluids.empty()) error->all(FLERR, "fix hypdiff/diffusion requires fix hypdiff/fluid");
+  fluid = dynamic_cast<FixHypDiffFluid *>(fluids[0]);
+  pair = HypDiffUtil::find_engine(lmp, "fix hypdiff/diffusion");
+  lesph = pair->gradient == PairHypDiff::Gradient::LESPH;
+  // LESPH pair gradients need C_j of ghosts; an SPH run with the linear-exact reconstruction
+  // gradient needs C_i computed although the operators do not use it
+  if (lesph) pair->ghost_cmat_requested = true;
+  if (recon && recon_lesph) pair->correction_requested = true;
+
+  int flag, cols;
+  index_field = atom->find_custom(field_name.c_str(), flag, cols);
+  if (index_field < 0 || flag != 1 || cols != 0)
+    error->all(FLERR, "fix hypdiff/diffusion field: d_{} is not a per-atom double vector (define it "
+               "with fix property/atom d_{} ghost yes, or use the fluid's u)", field_name, field_name);
+  if (align == Align::FIELD) {
+    index_bfield = atom->find_custom(bfield_name.c_str(), flag, cols);
+    if (index_bfield < 0 || flag != 1 || cols != 3)
+      error->all(FLERR, "fix hypdiff/diffusion align field: d2_{} is not a per-atom double array "
+                 "with 3 columns (define it with fix property/atom d2_{} 3 ghost yes, or use align "
+                 "fixed or align isotropic)", bfield_name, bfield_name);
+  }
+  auto resolve = [&](Param &p, const char *kw) {
+    if (p.var.empty()) return;
+    p.ivar = input->variable->find(p.var.c_str());
+    if (p.ivar < 0) error->all(FLERR, "fix hypdiff/diffusion {}: variable {} does not exist", kw, p.var);
+    if (!input->variable->atomstyle(p.ivar))
+      error->all(FLERR, "fix hypdiff/diffusion {}: variable {} is not atom-style", kw, p.var);
+  };
+  resolve(kpar_p, "kappa_par");
+  resolve(kperp_p, "kappa_perp");
+  resolve(tau_p, "tau");
+  resolve(speed_p, "speed");
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "fix hypdiff/diffusion does not support run_style respa");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::grow_arrays()
+{
+  if (atom->nmax <= nmax) return;
+  nmax = atom->nmax;
+  memory->destroy(grad_u);
+  memory->destroy(gflux);
+  memory->destroy(dten);
+  memory->destroy(vdiss);
+  memory->destroy(kpar);
+  memory->destroy(kperp);
+  memory->destroy(tau);
+  memory->destroy(dudt);
+  memory->create(grad_u, nmax, 3, "hypdiff/diffusion:grad_u");
+  memory->create(gflux, nmax, 3, "hypdiff/diffusion:gflux");
+  memory->create(dten, nmax, 5, "hypdiff/diffusion:dten");
+  memory->create(vdiss, nmax, "hypdiff/diffusion:vdiss");
+  memory->create(kpar, nmax, "hypdiff/diffusion:kpar");
+  memory->create(kperp, nmax, "hypdiff/diffusion:kperp");
+  memory->create(tau, nmax, "hypdiff/diffusion:tau");
+  memory->create(dudt, nmax, "hypdiff/diffusion:dudt");
+  // a grown array invalidates the parameters of every atom
+  pairs_step = -1;
+}
+
+/* ----------------------------------------------------------------------
+   kappa_par, kappa_perp, tau per atom (constants or atom-style variables), checked, then
+   sent to ghosts
+------------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::evaluate_parameters()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  auto fill = [&](const Param &p, double *out, double dflt) {
+    if (p.ivar >= 0) {
+      input->variable->compute_atom(p.ivar, 0, out, 1, 0);
+    } else {
+      const double v = p.given ? p.value : dflt;
+      for (int i = 0; i < nall; ++i) out[i] = v;
+    }
+  };
+  fill(kpar_p, kpar, 0.0);
+  if (align == Align::ISOTROPIC)
+    for (int i = 0; i < nall; ++i) kperp[i] = kpar[i];
+  else
+    fill(kperp_p, kperp, 0.0);
+  if (mode == Mode::PARABOLIC) {
+    for (int i = 0; i < nall; ++i) tau[i] = 0.0;
+  } else if (tau_p.given) {
+    fill(tau_p, tau, 0.0);
+  } else {
+    fill(speed_p, tau, 0.0);    // tau = kappa_par / v^2
+    const int n = speed_p.ivar >= 0 ? nlocal : nall;    // variable: ghosts come by comm below
+    for (int i = 0; i < n; ++i) tau[i] = tau[i] > 0.0 ? kpar[i] / (tau[i] * tau[i]) : tau[i];
+  }
+
+  // every local atom of the group needs kappa >= 0 and (hyperbolic) tau > 0, all finite
+  const int *mask = atom->mask;
+  tagint bad = 0;
+  double badv = 0.0;
+  std::string what;
+  for (int i = 0; i < nlocal && !bad; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    if (!(kpar[i] >= 0.0) || !std::isfinite(kpar[i])) bad = atom->tag[i], badv = kpar[i], what = "kappa_par";
+    else if (!(kperp[i] >= 0.0) || !std::isfinite(kperp[i])) bad = atom->tag[i], badv = kperp[i], what = "kappa_perp";
+    else if (mode == Mode::HYPERBOLIC && (!(tau[i] > 0.0) || !std::isfinite(tau[i])))
+      bad = atom->tag[i], badv = tau[i], what = tau_p.given ? "tau" : "speed (tau = kappa_par/speed^2)";
+  }
+  int anybad = bad ? 1 : 0, allbad;
+  MPI_Allreduce(&anybad, &allbad, 1, MPI_INT, MPI_MAX, world);
+  if (allbad) {
+    // agree on the message: the name of the first bad parameter of the smallest bad atom
+    HypDiffUtil::error_if_bad_atom(lmp, bad, badv, "fix hypdiff/diffusion",
+                                   "has an invalid " + (what.empty() ? std::string("parameter") : what) +
+                                       " (kappa must be >= 0, tau > 0):");
+  }
+  if (kpar_p.ivar >= 0 || kperp_p.ivar >= 0 || tau_p.ivar >= 0 || speed_p.ivar >= 0) {
+    comm_stage = COMM_PARAMS;
+    comm->forward_comm(this, 3);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   D_i of every local and ghost atom (Eq. 3) from the field, a fixed direction, or isotropic
+------------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::build_tensors()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  double **B = align == Align::FIELD ? atom->darray[index_bfield] : nullptr;
+  for (int i = 0; i < nall; ++i) {
+    DiffusionTensor D;
+    if (align == Align::FIELD)
+      D = aligned_tensor(Vec3(B[i][0], B[i][1], B[i][2]), kpar[i], kperp[i], bmin, zero_rule);
+    else if (align == Align::FIXED)
+      D = aligned_tensor(fixed_dir, kpar[i], kperp[i], 0.0, zero_rule);
+    else
+      D = isotropic_tensor(kpar[i]);
+    dten[i][0] = D.b(0), dten[i][1] = D.b(1), dten[i][2] = D.b(2);
+    dten[i][3] = D.kpar, dten[i][4] = D.kperp;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the list of interacting pairs (r < max(H_i, H_j), j in the group) with their geometry:
+   built once per geometry evaluation of the engine in static runs, every step otherwise
+------------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::build_pair_list()
+{
+  const double *h = fluid->h();
+  const int *mask = atom->mask;
+  NeighList *list = pair->neighbor_list();
+  const Kernel &kernel = pair->kernel;
+  const int nlocal = atom->nlocal;
+  pair_first.assign(nlocal, 0);
+  pair_num.assign(nlocal, 0);
+  pairs.clear();
+  const double cut = pair->cutforce;
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    pair_first[i] = static_cast<int>(pairs.size());
+    if (!(mask[i] & groupbit)) continue;
+    const Mat3 Ci = unpack_symmetric(pair->cmat[i]);
+    pair->for_each_in_support(i, cut, [&](int j, const Vec3 &rij, double r) {
+      if (!(mask[j] & groupbit)) return;
+      if (r >= 2.0 * std::max(h[i], h[j])) return;
+      PairRecord p;
+      p.j = j;
+      const double wri = kernel.dw_dr(r, h[i]) / r;
+      const double wrj = kernel.dw_dr(r, h[j]) / r;
+      const Vec3 gi = wri * rij, gj = wrj * rij;    // grad_i W(h_i), grad_i W(h_j)
+      Vec3 gf = gi, gbar;
+      if (lesph) {
+        const Mat3 Cj = unpack_symmetric(pair->cmat[j]);
+        gf = Ci * gi;
+        // written symmetrically so that the pair (j, i) gets exactly -gbar
+        gbar = 0.5 * (Ci * gi + Cj * gj);
+      } else {
+        gbar = 0.5 * (gi + gj);
+      }
+      const double hbar = 0.5 * (h[i] + h[j]);
+      for (int d = 0; d < 3; ++d) p.rij[d] = rij(d), p.gf[d] = gf(d), p.gbar[d] = gbar(d);
+      p.w_r = wri;
+      p.geom = dissipation_geometry(rij, gbar, hbar, epsilon);
+      pairs.push_back(p);
+    });
+    pair_num[i] = static_cast<int>(pairs.size()) - pair_first[i];
+  }
+  pairs_geometry = pair->geometry_evaluations;
+  pairs_step = update->ntimestep;
+}
+
+void FixHypDiffDiffusion::ensure_pair_list()
+{
+  HypDiffUtil::require_current(lmp, pair, "fix hypdiff/diffusion");
+  const bool current = fluid->static_particles && pairs_geometry == pair->geometry_evaluations &&
+      pairs_step >= 0 && neighbor->ago != 0 && static_cast<int>(pair_first.size()) == atom->nlocal;
+  if (!current) build_pair_list();
+}
+
+/* ----------------------------------------------------------------------
+   pass A (Eq. 8): grad u for the reconstruction, Eq. 12 speed, step limit, and (optionally)
+   the parabolic flux G_i = rho_i sum_j V_j (u_j - u_i) Dbar_ij . G_ij
+------------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::pass_a(bool with_flux_target)
+{
+  const double *u = field();
+  const double *ugas = fluid->u();
+  const double *rho = fluid->rho();
+  const double *h = fluid->h();
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double a = effective_alpha();
+  const bool need_cs = a > 0.0 && speed_rule != SpeedRule::SIGNAL;
+  tagint badcs = 0;
+  double badu = 0.0;
+  double dtmin = std::numeric_limits<double>::infinity();
+
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) {
+      grad_u[i][0] = grad_u[i][1] = grad_u[i][2] = 0.0;
+      gflux[i][0] = gflux[i][1] = gflux[i][2] = 0.0;
+      vdiss[i] = 0.0;
+      continue;
+    }
+    Vec3 sum_grad = Vec3::Zero(), G = Vec3::Zero();
+    DiffusionTensor Di;
+    Di.b = Vec3(dten[i][0], dten[i][1], dten[i][2]), Di.kpar = dten[i][3], Di.kperp = dten[i][4];
+    const PairRecord *p = pairs.data() + pair_first[i];
+    for (int k = 0; k < pair_num[i]; ++k, ++p) {
+      const int j = p->j;
+      const double du = u[j] - u[i];
+      const double Vj = pair->mass_of(j) / (volume_j ? rho[j] : rho[i]);
+      const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
+      sum_grad.noalias() += (pair->mass_of(j) / rho[j] * du * p->w_r) * rij;
+      if (with_flux_target) {
+        DiffusionTensor Dj;
+        Dj.b = Vec3(dten[j][0], dten[j][1], dten[j][2]), Dj.kpar = dten[j][3], Dj.kperp = dten[j][4];
+        const Vec3 gf(p->gf[0], p->gf[1], p->gf[2]);
+        G.noalias() += (Vj * du) * pair_tensor_apply(Di, Dj, gf, pair_average);
+      }
+    }
+    const Vec3 gu = (recon_lesph ? unpack_symmetric(pair->cmat[i]) : Mat3::Identity()) * sum_grad;
+    grad_u[i][0] = gu(0), grad_u[i][1] = gu(1), grad_u[i][2] = gu(2);
+    if (with_flux_target) {
+      G *= rho[i];
+      gflux[i][0] = G(0), gflux[i][1] = G(1), gflux[i][2] = G(2);
+    }
+    double cs = 0.0;
+    if (need_cs) {
+      if (!(ugas[i] > 0.0) && !badcs) badcs = atom->tag[i], badu = ugas[i];
+      cs = sound_speed(std::max(ugas[i], 0.0), gamma);
+    }
+    vdiss[i] = a > 0.0 ? dissipation_speed(kpar[i], tau[i], cs, beta, speed_rule) : 0.0;
+    const double kmax = std::max(kpar[i], kperp[i]);
+    const double dti = mode == Mode::HYPERBOLIC
+        ? hyperbolic_dt_limit(h[i], kmax, tau[i], a, vdiss[i], courant)
+        : parabolic_dt_limit(h[i], kmax, a, vdiss[i], courant, courant_parabolic);
+    dtmin = std::min(dtmin, dti);
+  }
+  HypDiffUtil::error_if_bad_atom(lmp, badcs, badu, "fix hypdiff/diffusion",
+                                 "needs u > 0 for the sound speed of the Eq. 12 dissipation speed "
+                                 "(vdiss min or sound), has u =");
+  dt_limit_local = dtmin;
+}
+
+/* ----------------------------------------------------------------------
+   pass B (Eqs 6, 11): du_i/dt from the fluxes and the reconstructed dissipation
+------------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::pass_b()
+{
+  const double *u = field();
+  const double *rho = fluid->rho();
+  const double *h = fluid->h();
+  const int *mask = atom->mask;
+  double **F = flux();
+  const double a = effective_alpha();
+  for (int i = 0; i < atom->nlocal; ++i) {
+    dudt[i] = 0.0;
+    if (!(mask[i] & groupbit)) continue;
+    const Vec3 Fi(F[i][0], F[i][1], F[i][2]);
+    const Vec3 gui(grad_u[i][0], grad_u[i][1], grad_u[i][2]);
+    double sum = 0.0;
+    const PairRecord *p = pairs.data() + pair_first[i];
+    for (int k = 0; k < pair_num[i]; ++k, ++p) {
+      const int j = p->j;
+      const double mj = pair->mass_of(j);
+      const Vec3 gbar(p->gbar[0], p->gbar[1], p->gbar[2]);
+      sum += flux_divergence_pair(mj, rho[i], rho[j], Fi, Vec3(F[j][0], F[j][1], F[j][2]), gbar);
+      if (a > 0.0) {
+        const double delta = u[i] - u[j];
+        double jump = delta;
+        if (recon && delta != 0.0) {
+          const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
+          const double ai = gui.dot(rij);
+          const double bj = grad_u[j][0] * rij(0) + grad_u[j][1] * rij(1) + grad_u[j][2] * rij(2);
+          const double phi = pair_limiter(ai, bj);
+          double ui_star, uj_star;
+          midpoint_values(u[i], u[j], ai, bj, phi, ui_star, uj_star);
+          jump = clamp_jump(delta, ui_star - uj_star);
+          clamp_active += 1.0;
+          if (jump == 0.0) clamp_zeroed += 1.0;
+          else if (jump == delta && std::fabs(ui_star - uj_star) > std::fabs(delta)) clamp_capped += 1.0;
+        }
+        if (jump != 0.0)
+          sum += dissipation_pair(mj, 0.5 * (rho[i] + rho[j]), a, 0.5 * (vdiss[i] + vdiss[j]), jump,
+                                  p->geom);
+      }
+    }
+    dudt[i] = sum;
+  }
+  (void) h;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::kick(double dt_kick)
+{
+  double **F = flux();
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int d = 0; d < 3; ++d) F[i][d] = flux_kick(F[i][d], gflux[i][d], dt_kick, tau[i]);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::setup(int)
+{
+  grow_arrays();
+  // ghosts of the field and of B (in case their property/atom does not send them to ghosts)
+  comm_stage = COMM_FIELD;
+  comm->forward_comm(this, 1);
+  if (align == Align::FIELD) {
+    comm_stage = COMM_BFIELD;
+    comm->forward_comm(this, 3);
+  }
+  evaluate_parameters();
+  build_tensors();
+  ensure_pair_list();
+  pass_a(true);
+  if (mode == Mode::PARABOLIC) kick(0.0);    // F = -G, consistent with what the step will use
+  if (dtreset) end_of_step();
+  const double dtl = dt_limit();
+  if (comm->me == 0 && update->dt > dtl * (1.0 + 1e-12))
+    error->warning(FLERR, "fix hypdiff/diffusion {}: timestep {} exceeds the stability limit {} "
+                   "(courant {}); use timestep <= f_{} or dtreset yes", id, update->dt, dtl, courant, id);
+}
+
+void FixHypDiffDiffusion::initial_integrate(int)
+{
+  kick(0.5 * update->dt);
+}
+
+void FixHypDiffDiffusion::post_force(int)
+{
+  grow_arrays();
+  const bool reneighbored = neighbor->ago == 0;
+  const bool reevaluate = (kpar_p.ivar >= 0 || kperp_p.ivar >= 0 || tau_p.ivar >= 0 ||
+                           speed_p.ivar >= 0) && update->ntimestep % every == 0;
+  if (reneighbored || !fluid->static_particles) {
+    // atoms were re-sorted or moved: parameters, tensors, pairs and grad u^n from scratch
+    comm_stage = COMM_FIELD;
+    comm->forward_comm(this, 1);
+    if (align == Align::FIELD) {
+      comm_stage = COMM_BFIELD;
+      comm->forward_comm(this, 3);
+    }
+    evaluate_parameters();
+    build_tensors();
+    ensure_pair_list();
+    pass_a(false);
+  }
+  comm_stage = COMM_PASS_B;
+  comm->forward_comm(this, 7);
+  pass_b();
+
+  double *u = field();
+  const int *mask = atom->mask;
+  const double dt = update->dt;
+  tagint bad = 0;
+  double badu = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    u[i] += dt * dudt[i];
+    if (!std::isfinite(u[i]) && !bad) bad = atom->tag[i], badu = u[i];
+  }
+  HypDiffUtil::error_if_bad_atom(lmp, bad, badu, "fix hypdiff/diffusion",
+                                 "diffused field d_" + field_name + " is not finite:");
+  comm_stage = COMM_FIELD;
+  comm->forward_comm(this, 1);
+  if (reevaluate && !reneighbored) {
+    evaluate_parameters();
+    build_tensors();
+  }
+  pass_a(true);
+  ++steps_done;
+}
+
+void FixHypDiffDiffusion::final_integrate()
+{
+  kick(0.5 * update->dt);
+}
+
+/* ----------------------------------------------------------------------
+   dtreset yes: the step becomes the smallest limit of all diffusion channels
+------------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::end_of_step()
+{
+  double dt = std::numeric_limits<double>::infinity();
+  for (auto *f : modify->get_fix_by_style("^hypdiff/diffusion$"))
+    dt = std::min(dt, dynamic_cast<FixHypDiffDiffusion *>(f)->dt_limit());
+  if (!std::isfinite(dt) || dt == update->dt) return;
+  update->update_time();
+  update->dt = dt;
+  update->dt_default = 0;
+  if (force->pair) force->pair->reset_dt();
+  for (auto &ifix : modify->get_fix_list()) ifix->reset_dt();
+  output->reset_dt();
+}
+
+double FixHypDiffDiffusion::dt_limit() const
+{
+  double all;
+  MPI_Allreduce(&dt_limit_local, &all, 1, MPI_DOUBLE, MPI_MIN, world);
+  return all;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixHypDiffDiffusion::compute_scalar()
+{
+  return dt_limit();
+}
+
+// 1 step limit, 2 sum m u over the group, 3 min u, 4 max u, 5 max Eq. 12 speed,
+// 6/7 fraction of reconstructed jumps zeroed / capped (pairs with u_i != u_j, cumulative),
+// 8 steps done
+double FixHypDiffDiffusion::compute_vector(int n)
+{
+  const double *u = field();
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  switch (n) {
+    case 0: return dt_limit();
+    case 1: {
+      // Kahan-compensated so that conservation tests see the scheme's round-off, not the sum's
+      double s = 0.0, c = 0.0, all;
+      for (int i = 0; i < nlocal; ++i) {
+        if (!(mask[i] & groupbit)) continue;
+        const double y = pair->mass_of(i) * u[i] - c;
+        const double t = s + y;
+        c = (t - s) - y;
+        s = t;
+      }
+      MPI_Allreduce(&s, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+      return all;
+    }
+    case 2:
+    case 3: {
+      double v = n == 2 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity(), all;
+      for (int i = 0; i < nlocal; ++i)
+        if (mask[i] & groupbit) v = n == 2 ? std::min(v, u[i]) : std::max(v, u[i]);
+      MPI_Allreduce(&v, &all, 1, MPI_DOUBLE, n == 2 ? MPI_MIN : MPI_MAX, world);
+      return all;
+    }
+    case 4: {
+      double v = 0.0, all;
+      for (int i = 0; i < nlocal; ++i)
+        if (mask[i] & groupbit) v = std::max(v, vdiss[i]);
+      MPI_Allreduce(&v, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+      return all;
+    }
+    case 5:
+    case 6: {
+      double loc[3] = {clamp_zeroed, clamp_capped, clamp_active}, all[3];
+      MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_SUM, world);
+      return all[2] > 0.0 ? all[n - 5] / all[2] : 0.0;
+    }
+    default: return static_cast<double>(steps_done);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixHypDiffDiffusion::pack_forward_comm(int n, int *list, double *buf, int, int *)
+{
+  int m = 0;
+  if (comm_stage == COMM_PASS_B) {
+    double **F = flux();
+    for (int k = 0; k < n; ++k) {
+      const int i = list[k];
+      buf[m++] = F[i][0], buf[m++] = F[i][1], buf[m++] = F[i][2];
+      buf[m++] = grad_u[i][0], buf[m++] = grad_u[i][1], buf[m++] = grad_u[i][2];
+      buf[m++] = vdiss[i];
+    }
+  } else if (comm_stage == COMM_FIELD) {
+    const double *u = field();
+    for (int k = 0; k < n; ++k) buf[m++] = u[list[k]];
+  } else if (comm_stage == COMM_BFIELD) {
+    double **B = atom->darray[index_bfield];
+    for (int k = 0; k < n; ++k) buf[m++] = B[list[k]][0], buf[m++] = B[list[k]][1], buf[m++] = B[list[k]][2];
+  } else {
+    for (int k = 0; k < n; ++k) buf[m++] = kpar[list[k]], buf[m++] = kperp[list[k]], buf[m++] = tau[list[k]];
+  }
+  return m;
+}
+
+void FixHypDiffDiffusion::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  if (comm_stage == COMM_PASS_B) {
+    double **F = flux();
+    for (int i = first; i < last; ++i) {
+      F[i][0] = buf[m++], F[i][1] = buf[m++], F[i][2] = buf[m++];
+      grad_u[i][0] = buf[m++], grad_u[i][1] = buf[m++], grad_u[i][2] = buf[m++];
+      vdiss[i] = buf[m++];
+    }
+  } else if (comm_stage == COMM_FIELD) {
+    double *u = field();
+    for (int i = first; i < last; ++i) u[i] = buf[m++];
+  } else if (comm_stage == COMM_BFIELD) {
+    double **B = atom->darray[index_bfield];
+    for (int i = first; i < last; ++i) B[i][0] = buf[m++], B[i][1] = buf[m++], B[i][2] = buf[m++];
+  } else {
+    for (int i = first; i < last; ++i) kpar[i] = buf[m++], kperp[i] = buf[m++], tau[i] = buf[m++];
+  }
+}
+
+double FixHypDiffDiffusion::memory_usage()
+{
+  return static_cast<double>(nmax) * 16 * sizeof(double) +
+      static_cast<double>(pairs.capacity()) * sizeof(PairRecord) +
+      static_cast<double>(pair_first.capacity() + pair_num.capacity()) * sizeof(int);
+}

@@ -1,0 +1,142 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-HYPDIFF: fix hypdiff/diffusion, one hyperbolic (or parabolic) diffusion channel of a
+   per-atom scalar, aligned with a per-atom field, a fixed direction, or isotropic
+   (physics.md Eqs 3, 6-16; see doc/fix_hypdiff_diffusion.rst).
+
+   One step n -> n+1 (KDK, physics.md §3), G = rho D.grad u:
+     initial_integrate : F^{n+1/2} = kick(F^n, G^n, dt/2)                       (local)
+     post_force        : ghosts of F^{n+1/2}, grad u^n, v^n;  pass B (Eqs 6, 11):
+                         u^{n+1} = u^n + dt du/dt;  ghosts of u^{n+1};
+                         pass A (Eq 8): G^{n+1}, grad u^{n+1} (Eqs 13-14), v^{n+1} (Eq 12)
+     final_integrate   : F^{n+1} = kick(F^{n+1/2}, G^{n+1}, dt/2)               (local)
+   The flux lives in a custom per-atom array d2_flux_<field> (3 columns, owned by an internal
+   fix property/atom <fix-ID>_FLUX) so that it migrates, dumps, and survives restart; G, grad u
+   and v are recomputed from u at setup and after every re-neighbouring.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(hypdiff/diffusion,FixHypDiffDiffusion);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_HYPDIFF_DIFFUSION_H
+#define LMP_FIX_HYPDIFF_DIFFUSION_H
+
+#include "fix.h"
+#include "hypdiff_diffusion.h"
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixHypDiffDiffusion : public Fix {
+ public:
+  FixHypDiffDiffusion(class LAMMPS *, int, char **);
+  ~FixHypDiffDiffusion() override;
+  int setmask() override;
+  void post_constructor() override;
+  void init() override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void post_force(int) override;
+  void final_integrate() override;
+  void end_of_step() override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  double memory_usage() override;
+
+  // largest stable step of this channel (global), as set at the last pass A
+  double dt_limit() const;
+
+  enum class Mode { HYPERBOLIC, PARABOLIC };
+  enum class Align { FIELD, FIXED, ISOTROPIC };
+
+ private:
+  class FixHypDiffFluid *fluid = nullptr;
+  class PairHypDiff *pair = nullptr;
+
+  // ---- settings ----
+  std::string field_name = "u";    // diffused quantity d_<field_name>
+  std::string bfield_name;         // align field: d2_<bfield_name>, 3 columns
+  Mode mode = Mode::HYPERBOLIC;
+  Align align = Align::FIELD;
+  HypDiff::Vec3 fixed_dir = HypDiff::Vec3::UnitX();
+  HypDiff::ZeroFieldRule zero_rule = HypDiff::ZeroFieldRule::NONE;
+  double bmin = 0.0;
+  struct Param {    // a constant or an atom-style variable
+    double value = 0.0;
+    std::string var;
+    int ivar = -1;
+    bool given = false;
+  };
+  Param kpar_p, kperp_p, tau_p, speed_p;
+  int every = 1;                   // re-evaluation interval of variable parameters
+  bool recon = true;
+  bool recon_lesph = true;         // reconstruction gradient C_i-corrected (else plain SPH)
+  bool pair_average = true;        // Eq. 8 tensor (D_i + D_j)/2, else D_i
+  bool volume_j = true;            // Eq. 8 volume m_j/rho_j, else m_j/rho_i
+  double alpha = -1.0;             // < 0: default (1 with recon, 0.5 without, 0 parabolic)
+  double beta = 1.0;
+  HypDiff::SpeedRule speed_rule = HypDiff::SpeedRule::MIN;
+  double gamma = 5.0 / 3.0;
+  double epsilon = 0.01;
+  double courant = 0.3, courant_parabolic = 0.1;
+  bool dtreset = false;
+
+  // ---- per-atom state ----
+  char *id_flux = nullptr;
+  bool owns_flux = false;
+  int index_field = -1, index_flux = -1, index_bfield = -1;
+  int nmax = 0;
+  double **grad_u = nullptr;    // reconstruction gradient (local + ghost)
+  double **gflux = nullptr;     // G_i = (rho D.grad u)_i (local)
+  double **dten = nullptr;      // b (3), kpar, kperp of D_i (local + ghost)
+  double *vdiss = nullptr;      // Eq. 12 speed (local + ghost)
+  double *kpar = nullptr, *kperp = nullptr, *tau = nullptr;    // parameters (local + ghost)
+  double *dudt = nullptr;       // scratch (local)
+
+  // ---- pair list: pairs with r < max(H_i, H_j), both in the group ----
+  struct PairRecord {
+    int j;
+    double rij[3];
+    double w_r;       // W'(r, h_i)/r: plain grad_i W(h_i) = w_r r_ij
+    double gf[3];     // Eq. 8 gradient: C_i grad_i W(h_i) (LESPH) or grad_i W(h_i)
+    double gbar[3];   // Eq. 6 gradient, antisymmetric in i <-> j
+    double geom;      // Eq. 11 geometric factor
+  };
+  std::vector<PairRecord> pairs;
+  std::vector<int> pair_first, pair_num;
+  bigint pairs_geometry = -1;     // pair->geometry_evaluations the list was built from
+  bigint pairs_step = -1;
+  bool lesph = true;
+
+  // ---- diagnostics ----
+  double dt_limit_local = 0.0;
+  double clamp_zeroed = 0.0, clamp_capped = 0.0, clamp_active = 0.0;
+  bigint steps_done = 0;
+
+  enum CommStage { COMM_PASS_B, COMM_FIELD, COMM_PARAMS, COMM_BFIELD };
+  CommStage comm_stage = COMM_PASS_B;
+
+  void parse_param(Param &p, const char *arg, const char *keyword);
+  void grow_arrays();
+  void evaluate_parameters();
+  void build_tensors();
+  void build_pair_list();
+  void ensure_pair_list();
+  void pass_a(bool with_flux_target);
+  void pass_b();
+  void kick(double dt_kick);
+  double *field() const;
+  double **flux() const;
+  double effective_alpha() const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,146 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-HYPDIFF: hyperbolic, field-aligned diffusion, physics.md Eqs 3, 6-8, 11-12, 15-16.
+   Header-only pure functions: they sit in the pair loops of fix hypdiff/diffusion and are
+   unit-tested without LAMMPS (unittest/test_diffusion.cpp).
+
+   Conventions (as everywhere in the package): r_ij = x_i - x_j; grad_i W_ij(h) = W'(r,h) r_ij/r
+   points from i to j; support H = 2h; u is the diffused quantity per unit mass; F its flux;
+   G_i = (rho D.grad u)_i the parabolic flux with the sign removed, so the target flux is -G.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_HYPDIFF_DIFFUSION_H
+#define LMP_HYPDIFF_DIFFUSION_H
+
+#include "hypdiff_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace HypDiff {
+
+// Eq. 3: D = kpar b b + kperp (I - b b), stored as (b, kpar, kperp); b is a unit vector, or zero
+// for an isotropic tensor (then D = kperp I).
+struct DiffusionTensor {
+  Vec3 b = Vec3::Zero();
+  double kpar = 0.0, kperp = 0.0;
+  Vec3 apply(const Vec3 &g) const { return kperp * g + ((kpar - kperp) * b.dot(g)) * b; }
+};
+
+// What D is where the field vanishes (|B| <= bmin): b-hat is undefined there.
+enum class ZeroFieldRule {
+  NONE,         // D = 0: no physical diffusion where there is no field (default)
+  ISOTROPIC     // D = kpar I
+};
+
+// D_i from a field vector B (any magnitude; only its direction is used).
+inline DiffusionTensor aligned_tensor(const Vec3 &B, double kpar, double kperp, double bmin,
+                                      ZeroFieldRule rule)
+{
+  DiffusionTensor D;
+  const double Bn = B.norm();
+  if (Bn > bmin && Bn > 0.0) {
+    D.b = B / Bn;
+    D.kpar = kpar, D.kperp = kperp;
+  } else if (rule == ZeroFieldRule::ISOTROPIC) {
+    D.kpar = D.kperp = kpar;
+  }
+  return D;
+}
+
+inline DiffusionTensor isotropic_tensor(double kappa)
+{
+  DiffusionTensor D;
+  D.kpar = D.kperp = kappa;
+  return D;
+}
+
+// Eq. 8 pair tensor applied to g: the pair average (D_i + D_j)/2 (default) or D_i alone.
+inline Vec3 pair_tensor_apply(const DiffusionTensor &Di, const DiffusionTensor &Dj, const Vec3 &g,
+                              bool pair_average)
+{
+  return pair_average ? Vec3(0.5 * (Di.apply(g) + Dj.apply(g))) : Di.apply(g);
+}
+
+// Eqs 15-16, one semi-implicit kick of the flux over dt_kick (half a step in the KDK scheme):
+//   F' = [F - (dt/tau) G] / (1 + dt/tau),
+// exact for the relaxation term at any dt/tau; tau <= 0 is the parabolic limit F' = -G.
+inline double flux_kick(double F, double G, double dt_kick, double tau)
+{
+  if (!(tau > 0.0)) return -G;
+  const double s = dt_kick / tau;
+  return (F - s * G) / (1.0 + s);
+}
+
+// Sound speed of the gas, c_s = sqrt(gamma (gamma - 1) u).
+inline double sound_speed(double u, double gamma)
+{
+  return std::sqrt(gamma * (gamma - 1.0) * u);
+}
+
+// Eq. 12, the speed in the dissipation term. Readings (physics.md §2, prototype-findings §4):
+enum class SpeedRule {
+  MIN,       // (a) min(sqrt(kappa/tau), beta c_s)   (default)
+  SOUND,     // (b) beta c_s
+  SIGNAL     // (c) sqrt(kappa/tau)  (Paper 1; unstable in the stiff limit)
+};
+inline double signal_speed(double kappa, double tau)
+{
+  if (!(kappa > 0.0)) return 0.0;
+  if (!(tau > 0.0)) return std::numeric_limits<double>::infinity();
+  return std::sqrt(kappa / tau);
+}
+inline double dissipation_speed(double kappa, double tau, double cs, double beta, SpeedRule rule)
+{
+  switch (rule) {
+    case SpeedRule::SOUND: return beta * cs;
+    case SpeedRule::SIGNAL: return signal_speed(kappa, tau);
+    default: return std::min(signal_speed(kappa, tau), beta * cs);
+  }
+}
+
+// Eq. 6, one pair's flux-divergence term in du_i/dt: -m_j (F_i + F_j).gbar / (rho_i rho_j).
+inline double flux_divergence_pair(double mj, double rhoi, double rhoj, const Vec3 &Fi,
+                                   const Vec3 &Fj, const Vec3 &gbar)
+{
+  return -mj * (Fi + Fj).dot(gbar) / (rhoi * rhoj);
+}
+
+// The geometric factor of Eq. 11, hbar r_ij.gbar / (r^2 + eps hbar^2) (< 0 for a positive
+// definite pair gradient); it depends only on the pair geometry, so static runs store it.
+inline double dissipation_geometry(const Vec3 &rij, const Vec3 &gbar, double hbar, double eps)
+{
+  return hbar * rij.dot(gbar) / (rij.squaredNorm() + eps * hbar * hbar);
+}
+
+// Eq. 11, one pair's dissipation term in du_i/dt:
+//   (m_j / rhobar) alpha vbar (u*_i - u*_j) [hbar r.gbar/(r^2 + eps hbar^2)],
+// with jump the clamped reconstructed jump (hypdiff_limiter.h). Antisymmetric in i <-> j.
+inline double dissipation_pair(double mj, double rhobar, double alpha, double vbar, double jump,
+                               double geometry)
+{
+  return (mj / rhobar) * alpha * vbar * jump * geometry;
+}
+
+// Courant-like step limits (physics.md §3, prototype-findings §6):
+//  hyperbolic: C h / max(sqrt(kappa/tau), alpha v_i)  (the explicit Eq. 11 term also limits);
+//  parabolic : C_par h^2 / kappa, and C h / (alpha v_i) if the dissipation is on.
+// Infinite when nothing limits (kappa = 0 and no dissipation).
+inline double hyperbolic_dt_limit(double h, double kappa, double tau, double alpha, double vdiss,
+                                  double courant)
+{
+  const double v = std::max(signal_speed(kappa, tau), alpha * vdiss);
+  return v > 0.0 ? courant * h / v : std::numeric_limits<double>::infinity();
+}
+inline double parabolic_dt_limit(double h, double kappa, double alpha, double vdiss, double courant,
+                                 double courant_parabolic)
+{
+  double dt = std::numeric_limits<double>::infinity();
+  if (kappa > 0.0) dt = courant_parabolic * h * h / kappa;
+  if (alpha * vdiss > 0.0) dt = std::min(dt, courant * h / (alpha * vdiss));
+  return dt;
+}
+
+}    // namespace HypDiff
+
+#endif
