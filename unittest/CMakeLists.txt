@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-foreach(t kernel density geometry exact limiter)
+foreach(t kernel density geometry exact limiter diffusion)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE sphhypdiff_physics GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${t} PRIVATE SPH_HYPDIFF_POTENTIALS="${SPH_HYPDIFF_POTENTIALS}"
@@ -12,11 +12,13 @@ foreach(t kernel density geometry exact limiter)
   add_test(NAME unit_${t} COMMAND test_${t})
 endforeach()
 
-add_executable(test_lammps_foundation test_lammps_foundation.cpp)
-target_link_libraries(test_lammps_foundation PRIVATE lammps GTest::gtest MPI::MPI_CXX)
-target_compile_definitions(test_lammps_foundation PRIVATE SPH_HYPDIFF_TEST_DATA="${TEST_DATA}")
-add_test(NAME lammps_foundation COMMAND test_lammps_foundation)
-set_tests_properties(lammps_foundation PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${SPH_HYPDIFF_POTENTIALS}")
+foreach(t foundation diffusion)
+  add_executable(test_lammps_${t} test_lammps_${t}.cpp lmp_main.cpp)
+  target_link_libraries(test_lammps_${t} PRIVATE lammps GTest::gtest MPI::MPI_CXX)
+  target_compile_definitions(test_lammps_${t} PRIVATE SPH_HYPDIFF_TEST_DATA="${TEST_DATA}")
+  add_test(NAME lammps_${t} COMMAND test_lammps_${t})
+  set_tests_properties(lammps_${t} PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${SPH_HYPDIFF_POTENTIALS}")
+endforeach()
 
 # rank-count agreement (1, 2, 4 ranks) and restart round trip, with the built lmp
 add_test(NAME mpi_ranks_and_restart

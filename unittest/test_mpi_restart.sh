@@ -43,5 +43,19 @@ done
 cp mid_np2.restart mid_x.restart
 check "restart_np2_to_np1" mpirun -np 1 "$lmp" -in "$here/inputs/restart.in" -var tag x -log none -screen none
 check "restart_np2_to_np1_agrees" python3 "$here/compare_dumps.py" dyn_np2.dump restarted_x.dump 1e-11
+# fix hypdiff/diffusion: ranks agree, restart continues (u and the flux d2_flux_u)
+for np in 1 2 4; do
+  check "diffusion_np$np" mpirun -np $np --oversubscribe "$lmp" -in "$here/inputs/diffusion.in" \
+    -var tag np$np -log none -screen none
+done
+for np in 2 4; do
+  check "diffusion_np1_vs_np$np" python3 "$here/compare_dumps.py" ddyn_np1.dump ddyn_np$np.dump 1e-12
+done
+for np in 1 2; do
+  check "diffusion_restart_np$np" mpirun -np $np --oversubscribe "$lmp" \
+    -in "$here/inputs/diffusion_restart.in" -var tag np$np -log none -screen none
+  check "diffusion_restart_continues_np$np" python3 "$here/compare_dumps.py" ddyn_np$np.dump \
+    drestarted_np$np.dump 1e-14
+done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -1,0 +1,12 @@
+// main() of the in-process LAMMPS tests: LAMMPS instances need MPI initialised around the tests.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  const int rc = RUN_ALL_TESTS();
+  MPI_Finalize();
+  return rc;
+}

@@ -1,0 +1,202 @@
+/* ----------------------------------------------------------------------
+   SPH-HYPDIFF: unit tests of the diffusion pair terms, flux update, speeds and step limits
+   (hypdiff_diffusion.h, physics.md Eqs 3, 6, 8, 11-12, 15-16) and of the hyperbolic Gaussian
+   pulse profile (hypdiff_exact.h). No LAMMPS instance needed.
+------------------------------------------------------------------------- */
+
+#include "hypdiff_diffusion.h"
+#include "hypdiff_exact.h"
+#include "hypdiff_limiter.h"
+
+#include "gtest/gtest.h"
+
+#include <cmath>
+#include <random>
+
+using namespace HypDiff;
+
+namespace {
+constexpr double PI = 3.14159265358979323846;
+}
+
+TEST(DiffusionTensor, AlignedProjectsOntoTheField)
+{
+  const Vec3 B(0.0, 3.0, 4.0);    // |B| = 5, b = (0, 0.6, 0.8)
+  const DiffusionTensor D = aligned_tensor(B, 2.0, 0.5, 0.0, ZeroFieldRule::NONE);
+  const Vec3 b = B / 5.0;
+  EXPECT_NEAR((D.apply(b) - 2.0 * b).norm(), 0.0, 1e-15);    // along b: kappa_par
+  const Vec3 p(1.0, 0.0, 0.0);                               // across b: kappa_perp
+  EXPECT_NEAR((D.apply(p) - 0.5 * p).norm(), 0.0, 1e-15);
+  // symmetric: x.(D y) = y.(D x)
+  const Vec3 x(0.3, -1.2, 0.7), y(-0.4, 0.1, 2.0);
+  EXPECT_NEAR(x.dot(D.apply(y)), y.dot(D.apply(x)), 1e-14);
+  // only the direction of B matters
+  const DiffusionTensor D2 = aligned_tensor(1e-8 * B, 2.0, 0.5, 0.0, ZeroFieldRule::NONE);
+  EXPECT_NEAR((D2.apply(x) - D.apply(x)).norm(), 0.0, 1e-14);
+}
+
+TEST(DiffusionTensor, ZeroFieldRules)
+{
+  const Vec3 g(1.0, 2.0, 3.0);
+  const DiffusionTensor none = aligned_tensor(Vec3::Zero(), 2.0, 0.0, 0.0, ZeroFieldRule::NONE);
+  EXPECT_EQ(none.apply(g).norm(), 0.0);
+  const DiffusionTensor iso = aligned_tensor(Vec3::Zero(), 2.0, 0.0, 0.0, ZeroFieldRule::ISOTROPIC);
+  EXPECT_NEAR((iso.apply(g) - 2.0 * g).norm(), 0.0, 1e-15);
+  // below bmin counts as zero
+  const DiffusionTensor weak = aligned_tensor(Vec3(1e-9, 0, 0), 2.0, 0.0, 1e-6, ZeroFieldRule::NONE);
+  EXPECT_EQ(weak.apply(g).norm(), 0.0);
+}
+
+TEST(DiffusionTensor, PairAverageVersusOwn)
+{
+  const DiffusionTensor Di = aligned_tensor(Vec3::UnitX(), 1.0, 0.0, 0.0, ZeroFieldRule::NONE);
+  const DiffusionTensor Dj = aligned_tensor(Vec3::UnitY(), 1.0, 0.0, 0.0, ZeroFieldRule::NONE);
+  const Vec3 g(1.0, 1.0, 0.0);
+  EXPECT_NEAR((pair_tensor_apply(Di, Dj, g, true) - Vec3(0.5, 0.5, 0.0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((pair_tensor_apply(Di, Dj, g, false) - Vec3(1.0, 0.0, 0.0)).norm(), 0.0, 1e-15);
+}
+
+TEST(FluxKick, ParabolicLimitAndPureWave)
+{
+  // tau = 0: the flux is the target flux -G, whatever the old flux
+  EXPECT_EQ(flux_kick(7.0, 2.0, 0.1, 0.0), -2.0);
+  // dt/tau = 1e6: within 1e-6 of -G
+  EXPECT_NEAR(flux_kick(7.0, 2.0, 1.0, 1e-6), -2.0, 1e-5);
+  // tau huge: the flux only changes by -(dt/tau) (F + G) (pure wave)
+  EXPECT_NEAR(flux_kick(7.0, 2.0, 1.0, 1e12), 7.0 - 1e-12 * 9.0, 1e-15);
+}
+
+TEST(FluxKick, UnconditionallyStableAndExactRelaxationFixedPoint)
+{
+  // for any dt/tau, |F' + G| = |F + G| / (1 + dt/tau): monotone relaxation to -G, no overshoot
+  for (double s : {1e-6, 0.1, 1.0, 10.0, 1e3, 1e8}) {
+    const double F = 3.0, G = -1.5, Fp = flux_kick(F, G, s, 1.0);
+    EXPECT_NEAR(Fp + G, (F + G) / (1.0 + s), 1e-12 * std::fabs(F + G));
+  }
+  // repeated kicks converge to -G
+  double F = 0.0;
+  for (int k = 0; k < 200; ++k) F = flux_kick(F, 4.0, 0.5, 1.0);
+  EXPECT_NEAR(F, -4.0, 1e-12);
+}
+
+TEST(Speeds, Eq12Readings)
+{
+  const double cs = sound_speed(0.9, 5.0 / 3.0);    // gamma (gamma-1) u = 1
+  EXPECT_NEAR(cs, 1.0, 1e-15);
+  // (a) min: the signal speed when slower, the capped sound speed when the signal is faster
+  EXPECT_NEAR(dissipation_speed(0.01, 0.1, cs, 1.0, SpeedRule::MIN), std::sqrt(0.1), 1e-15);
+  EXPECT_NEAR(dissipation_speed(1.0, 1e-8, cs, 0.5, SpeedRule::MIN), 0.5, 1e-15);
+  // tau = 0 (parabolic): infinite signal speed, so (a) is beta c_s
+  EXPECT_NEAR(dissipation_speed(1.0, 0.0, cs, 0.5, SpeedRule::MIN), 0.5, 1e-15);
+  EXPECT_NEAR(dissipation_speed(0.01, 0.1, cs, 2.0, SpeedRule::SOUND), 2.0, 1e-15);
+  EXPECT_NEAR(dissipation_speed(1.0, 1e-8, cs, 0.5, SpeedRule::SIGNAL), 1e4, 1e-9);
+  EXPECT_EQ(dissipation_speed(0.0, 0.1, cs, 1.0, SpeedRule::MIN), 0.0);
+}
+
+TEST(StepLimits, HyperbolicAndParabolic)
+{
+  // signal speed 1 dominates alpha v = 0.5
+  EXPECT_NEAR(hyperbolic_dt_limit(0.1, 1.0, 1.0, 1.0, 0.5, 0.3), 0.03, 1e-15);
+  // the dissipation speed dominates (prototype-findings §6 pitfall)
+  EXPECT_NEAR(hyperbolic_dt_limit(0.1, 1.0, 1.0, 2.0, 1.0, 0.3), 0.015, 1e-15);
+  EXPECT_NEAR(parabolic_dt_limit(0.1, 0.01, 0.0, 0.0, 0.3, 0.1), 0.1, 1e-15);
+  EXPECT_NEAR(parabolic_dt_limit(0.1, 0.01, 1.0, 10.0, 0.3, 0.1), 0.003, 1e-15);
+  EXPECT_TRUE(std::isinf(hyperbolic_dt_limit(0.1, 0.0, 1.0, 0.0, 0.0, 0.3)));
+}
+
+// The pair terms of Eqs 6 and 11 evaluated from i's and from j's side cancel exactly, which is
+// what makes sum_i m_i u_i conserved to round-off.
+TEST(PairTerms, AntisymmetricFromBothSides)
+{
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const double mi = 1.0 + 0.5 * U(gen), mj = 1.0 + 0.5 * U(gen);
+    const double rhoi = 1.0 + 0.3 * U(gen), rhoj = 1.0 + 0.3 * U(gen);
+    const double ui = 2.0 + U(gen), uj = 2.0 + U(gen);
+    const Vec3 Fi(U(gen), U(gen), U(gen)), Fj(U(gen), U(gen), U(gen));
+    const Vec3 gui(U(gen), U(gen), U(gen)), guj(U(gen), U(gen), U(gen));
+    const Vec3 rij(U(gen), U(gen), U(gen));
+    const Vec3 gbar = -0.7 * rij + 0.05 * Vec3(U(gen), U(gen), U(gen));    // ~ along -r_ij
+    const double hbar = 0.8, vbar = 0.6, alpha = 1.0;
+    const double geom_i = dissipation_geometry(rij, gbar, hbar, 0.01);
+    const double geom_j = dissipation_geometry(-rij, -gbar, hbar, 0.01);
+    EXPECT_EQ(geom_i, geom_j);
+    auto side = [&](double ua, double ub, const Vec3 &ga, const Vec3 &gb, const Vec3 &r, const Vec3 &Fa,
+                    const Vec3 &Fb, const Vec3 &gb_bar, double ma_other, double rhoa, double rhob,
+                    double geom) {
+      const double a = ga.dot(r), b = gb.dot(r);
+      const double phi = pair_limiter(a, b);
+      double sa, sb;
+      midpoint_values(ua, ub, a, b, phi, sa, sb);
+      const double jump = clamp_jump(ua - ub, sa - sb);
+      return flux_divergence_pair(ma_other, rhoa, rhob, Fa, Fb, gb_bar) +
+          dissipation_pair(ma_other, 0.5 * (rhoa + rhob), alpha, vbar, jump, geom);
+    };
+    const double dui = side(ui, uj, gui, guj, rij, Fi, Fj, gbar, mj, rhoi, rhoj, geom_i);
+    const double duj = side(uj, ui, guj, gui, -rij, Fj, Fi, -gbar, mi, rhoj, rhoi, geom_j);
+    EXPECT_NEAR(mi * dui + mj * duj, 0.0, 1e-15 * (std::fabs(mi * dui) + 1.0));
+  }
+}
+
+TEST(PairTerms, DissipationFlowsFromHotToCold)
+{
+  const Vec3 rij(0.5, 0.0, 0.0), gbar(-1.0, 0.0, 0.0);    // grad_i W points from i to j
+  const double geom = dissipation_geometry(rij, gbar, 1.0, 0.01);
+  EXPECT_LT(geom, 0.0);
+  // i hotter: i loses
+  EXPECT_LT(dissipation_pair(1.0, 1.0, 1.0, 1.0, clamp_jump(1.0, 0.5), geom), 0.0);
+  // a reconstructed jump of the wrong sign is dropped: no anti-diffusion
+  EXPECT_EQ(clamp_jump(1.0, -0.2), 0.0);
+}
+
+TEST(PulseProfile, ParabolicLimitAndConservation)
+{
+  const double sigma0 = 0.1, kappa = 0.01, t = 1.5;
+  // tau small: lambda t = 7.5e3, the hyperbolic correction is O(tau/t) ~ 1e-4
+  const TelegraphGaussianProfile hyp(t, kappa, 1e-4, sigma0, 0.0);
+  const TelegraphGaussianProfile par(t, kappa, 0.0, sigma0, 0.0);
+  double maxdiff = 0.0, integral = 0.0;
+  const double dx = 1e-3;
+  for (double d = -1.0; d <= 1.0; d += dx) {
+    maxdiff = std::max(maxdiff, std::fabs(hyp(d) - par(d)));
+    integral += hyp(d) * dx;
+  }
+  EXPECT_LT(maxdiff, 2e-4);
+  // the telegraph evolution conserves the integral sigma0 sqrt(2 pi)
+  EXPECT_NEAR(integral, sigma0 * std::sqrt(2.0 * PI), 1e-5);
+  // parabolic profile: exact Gaussian of variance sigma0^2 + 2 kappa t
+  const double s2 = sigma0 * sigma0 + 2.0 * kappa * t;
+  EXPECT_NEAR(par(0.1), sigma0 / std::sqrt(s2) * std::exp(-0.005 / s2), 1e-15);
+}
+
+TEST(PulseProfile, HyperbolicFrontsAndDirectQuadrature)
+{
+  // tau large: a pure wave splits the pulse into two halves moving at v = 1
+  const double sigma0 = 0.05, kappa = 1.0, tau = 1.0, t = 0.5;
+  const TelegraphGaussianProfile g(t, kappa, tau, sigma0, 0.0);
+  EXPECT_GT(g(0.5), 0.25);           // the half-pulses sit at +-vt
+  EXPECT_GT(g(0.5), 3.0 * g(0.0));   // and little is left at the centre
+  EXPECT_NEAR(g(0.5), g(-0.5), 1e-12);
+  EXPECT_EQ(g(1.0), 0.0);            // nothing beyond vt + 8 sigma0
+  // agrees with a direct quadrature of (1/2) int g0'(s) S(d - s) ds
+  for (double d : {0.0, 0.2, 0.47, 0.52}) {
+    double sum = 0.0;
+    const int n = 40000;
+    const double a = -8 * sigma0, h = 16 * sigma0 / n;
+    for (int k = 0; k < n; ++k) {
+      const double s = a + (k + 0.5) * h;
+      sum += -s / (sigma0 * sigma0) * std::exp(-0.5 * s * s / (sigma0 * sigma0)) *
+          telegraph_step_response(d - s, t, kappa, tau) * h;
+    }
+    EXPECT_NEAR(g(d), 0.5 * sum, 2e-4) << "d = " << d;
+  }
+}
+
+TEST(PulseProfile, PeriodicImagesSum)
+{
+  const TelegraphGaussianProfile open(1.5, 0.01, 0.01, 0.1, 0.0);
+  const TelegraphGaussianProfile per(1.5, 0.01, 0.01, 0.1, 1.0);
+  EXPECT_NEAR(per(0.4), open(0.4) + open(-0.6) + open(1.4), 1e-12);
+  EXPECT_NEAR(per(0.4), per(-0.6), 1e-12);
+}

@@ -1,0 +1,279 @@
+// Tests of fix hypdiff/diffusion and compute hypdiff/error inside a LAMMPS instance (one rank;
+// rank-count agreement and restart are in test_mpi_restart.sh): energy conservation to
+// round-off, field alignment (perpendicular slab), the tau -> 0 limit, and bad inputs.
+#include "atom.h"
+#include "lmp_fixture.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+// The 10^3 test glass (spacing 1), static, with a field d2_B and one diffusion channel.
+void diffusion_scene(Lmp &l, const std::string &gradient, const std::string &uinit,
+                     const std::string &bx, const std::string &by, const std::string &bz,
+                     const std::string &fix_args)
+{
+  read_glass(l);
+  l.cmds({"neighbor 0.0 bin", "fix fl all hypdiff/fluid static yes",
+          "fix Bf all property/atom d2_B 3 ghost yes",
+          "pair_style hypdiff kernel wendland/c4 neighbors 64 gradient " + gradient, "pair_coeff * *",
+          "variable u0 atom " + uinit, "set group all d_u v_u0", "variable bx atom " + bx,
+          "variable by atom " + by, "variable bz atom " + bz, "set group all d2_B[1] v_bx",
+          "set group all d2_B[2] v_by", "set group all d2_B[3] v_bz",
+          "fix diff all hypdiff/diffusion " + fix_args, "run 0 post no"});
+}
+
+std::vector<double> field_u(Lmp &l)
+{
+  // by atom id (map array), so that runs can be compared atom by atom
+  std::vector<double> out(l.lmp->atom->natoms);
+  int flag, cols;
+  const int iu = l.lmp->atom->find_custom("u", flag, cols);
+  for (int i = 0; i < l.lmp->atom->nlocal; ++i) out[l.lmp->atom->tag[i] - 1] = l.lmp->atom->dvector[iu][i];
+  return out;
+}
+
+double max_abs_diff(const std::vector<double> &a, const std::vector<double> &b)
+{
+  double m = 0.0;
+  for (size_t k = 0; k < a.size(); ++k) m = std::max(m, std::fabs(a[k] - b[k]));
+  return m;
+}
+
+const std::string UINIT_SMOOTH = "1.0+0.5*sin(2*PI*x/10)+0.3*cos(2*PI*y/10)*sin(2*PI*z/10)+(x>5)";
+const std::string RANDOM_B[3] = {"normal(0,1,11)", "normal(0,1,12)", "normal(0,1,13)"};
+
+}    // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Energy sum_i m_i u_i is conserved to round-off (Eqs 6 and 11 are antisymmetric pair terms)
+// ---------------------------------------------------------------------------------------------
+
+struct ConservationCase {
+  const char *name, *gradient, *mode_args;
+};
+class Conservation : public ::testing::TestWithParam<ConservationCase> {};
+
+TEST_P(Conservation, SumOfMassTimesUToRoundOff)
+{
+  const auto &c = GetParam();
+  Lmp l;
+  diffusion_scene(l, c.gradient, UINIT_SMOOTH, RANDOM_B[0], RANDOM_B[1], RANDOM_B[2],
+                  std::string("kappa_par 1.0 kappa_perp 0.1 align field B ") + c.mode_args);
+  const double e0 = l.eval("f_diff[2]");
+  const std::vector<double> u0 = field_u(l);
+  l.cmds({"timestep $(f_diff)", "run 50 post no"});
+  const double e1 = l.eval("f_diff[2]");
+  EXPECT_LT(std::fabs(e1 - e0) / e0, 2e-15 * 50) << c.name << ": E0 " << e0 << " E1 " << e1;
+  // and the test is not trivial: u moved
+  EXPECT_GT(max_abs_diff(field_u(l), u0), 1e-2) << c.name;
+  EXPECT_EQ(l.eval("f_diff[8]"), 50.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Diffusion, Conservation,
+    ::testing::Values(ConservationCase{"hyp_lesph_recon", "lesph", "tau 1.0 recon yes"},
+                      ConservationCase{"hyp_sph_recon", "sph", "tau 1.0 recon yes"},
+                      ConservationCase{"hyp_lesph_norecon", "lesph", "tau 1.0 recon no"},
+                      ConservationCase{"hyp_sph_own_tensor", "sph", "tau 1.0 dtensor own volume rhoi"},
+                      ConservationCase{"par_lesph", "lesph", "mode parabolic courant_parabolic 0.05"},
+                      ConservationCase{"par_sph_dissipation", "sph", "mode parabolic alpha 0.5 recon yes"}),
+    [](const auto &info) { return std::string(info.param.name); });
+
+// ---------------------------------------------------------------------------------------------
+// Field alignment: a step across the field barely moves; reconstruction cuts the leak
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+// L1 of u(t) - u(0) for a step u = 2 | 1 in x; field along x (par) or y (perp). As in the
+// slab example (spacing 1/16, kappa = tau = 1, t = 1) the front runs at v = 1 spacing per unit
+// time and D_num/kappa = alpha h/(2 v tau) = 0.025: kappa = tau = 25, t = 2.5 (fronts from the
+// two steps of the periodic box do not meet).
+const char *SLAB_ARGS = "kappa_par 25 tau 25 align field B ";
+double slab_change(bool parallel, const std::string &gradient, const std::string &extra,
+                   double *max_change = nullptr)
+{
+  Lmp l;
+  diffusion_scene(l, gradient, "2.0-(x>5)", parallel ? "1" : "0", parallel ? "0" : "1", "0",
+                  SLAB_ARGS + extra);
+  const std::vector<double> u0 = field_u(l);
+  l.cmds({"variable n equal ceil(2.5/f_diff)", "timestep $(2.5/v_n)", "run ${n} post no"});
+  const std::vector<double> u1 = field_u(l);
+  double s = 0.0;
+  for (size_t k = 0; k < u0.size(); ++k) s += std::fabs(u1[k] - u0[k]);
+  if (max_change) *max_change = max_abs_diff(u1, u0);
+  return s / u0.size();
+}
+}    // namespace
+
+TEST(Alignment, PerpendicularSlabKeepsItsStep)
+{
+  const double par = slab_change(true, "lesph", "recon yes");
+  const double perp_recon = slab_change(false, "lesph", "recon yes");
+  const double perp_norecon = slab_change(false, "lesph", "recon no");
+  double max_noalpha = 0.0;
+  const double perp_noalpha = slab_change(false, "lesph", "alpha 0", &max_noalpha);
+  std::printf("slab change L1: par %.4g, perp: recon %.4g, no recon %.4g, alpha 0 %.4g (max %.3g)\n",
+              par, perp_recon, perp_norecon, perp_noalpha, max_noalpha);
+  // On this small box (two steps 5 spacings apart) the leak fills a large part of the volume, so
+  // the figures are not the slab example's (examples regression test: perpendicular L1 0.016).
+  // Measured: par 0.489; perp 0.152 (recon), 0.196 (no recon), 0.043 (alpha 0, max 0.38). The
+  // leak is mostly the isotropic Eq. 11 dissipation, the rest glass noise of the step's
+  // difference gradient (prototype-findings §3.1); reconstruction reduces it.
+  EXPECT_GT(par, 2.5 * perp_recon);
+  EXPECT_LT(perp_recon, 0.85 * perp_norecon);
+  EXPECT_LT(perp_noalpha, 0.35 * perp_recon);
+  EXPECT_GT(par, 8.0 * perp_noalpha);
+}
+
+// ---------------------------------------------------------------------------------------------
+// tau -> 0 reproduces the explicit parabolic scheme (Eqs 15-16 at dt/tau = 1e8)
+// ---------------------------------------------------------------------------------------------
+
+TEST(ParabolicLimit, TinyTauMatchesTheParabolicBaseline)
+{
+  const std::string u = "1.0+exp(-((x-5)^2+(y-5)^2+(z-5)^2)/4.5)";
+  Lmp par, hyp;
+  diffusion_scene(par, "lesph", u, "1", "0", "0", "kappa_par 1.0 mode parabolic align field B");
+  diffusion_scene(hyp, "lesph", u, "1", "0", "0", "kappa_par 1.0 tau 1e-9 alpha 0 align field B");
+  const double dt = par.eval("f_diff");
+  for (Lmp *l : {&par, &hyp}) l->cmds({"timestep " + std::to_string(dt), "run 40 post no"});
+  const std::vector<double> up = field_u(par), uh = field_u(hyp), u0 = [&] {
+    Lmp l0;
+    diffusion_scene(l0, "lesph", u, "1", "0", "0", "kappa_par 1.0 mode parabolic align field B");
+    return field_u(l0);
+  }();
+  EXPECT_GT(max_abs_diff(up, u0), 1e-2);       // it diffused
+  EXPECT_LT(max_abs_diff(up, uh), 1e-6);       // relaxation error O(tau/dt) = 1e-8 per step
+}
+
+// ---------------------------------------------------------------------------------------------
+// per-atom parameters from atom-style variables
+// ---------------------------------------------------------------------------------------------
+
+TEST(Parameters, AtomStyleKappaAndSpeedEqualConstantsWhenUniform)
+{
+  Lmp a, b;
+  diffusion_scene(a, "lesph", UINIT_SMOOTH, "1", "0", "0", "kappa_par 0.5 tau 2.0 align field B");
+  b.cmds({"variable kap atom 0.25+0.25", "variable spd atom sqrt(0.25)"});    // tau = 0.5/0.5^2
+  diffusion_scene(b, "lesph", UINIT_SMOOTH, "1", "0", "0", "kappa_par v_kap speed v_spd align field B");
+  EXPECT_DOUBLE_EQ(a.eval("f_diff"), b.eval("f_diff"));
+  for (Lmp *l : {&a, &b}) l->cmds({"timestep 0.2", "run 20 post no"});
+  EXPECT_LT(max_abs_diff(field_u(a), field_u(b)), 1e-13);
+  EXPECT_GT(max_abs_diff(field_u(a), [&] {
+              Lmp c;
+              diffusion_scene(c, "lesph", UINIT_SMOOTH, "1", "0", "0", "kappa_par 0.5 tau 2.0 align field B");
+              return field_u(c);
+            }()),
+            1e-3);
+}
+
+// a spatially varying kappa (Spitzer-like kappa(u) would be the same mechanism): the step limit
+// follows the largest kappa
+TEST(Parameters, VaryingKappaSetsTheStepLimit)
+{
+  Lmp a, b;
+  a.cmd("variable kap atom 10^(-3+4*x/10)");
+  diffusion_scene(a, "lesph", UINIT_SMOOTH, "1", "0", "0", "kappa_par v_kap tau 1.0 align field B");
+  diffusion_scene(b, "lesph", UINIT_SMOOTH, "1", "0", "0", "kappa_par 10 tau 1.0 align field B");
+  EXPECT_GT(a.eval("f_diff"), b.eval("f_diff"));
+  EXPECT_LT(a.eval("f_diff"), 1.5 * b.eval("f_diff"));
+  const double e0 = a.eval("f_diff[2]");
+  a.cmds({"timestep $(f_diff)", "run 30 post no"});
+  EXPECT_LT(std::fabs(a.eval("f_diff[2]") - e0) / e0, 1e-13);
+}
+
+// ---------------------------------------------------------------------------------------------
+// bad inputs and invalid states give clear errors
+// ---------------------------------------------------------------------------------------------
+
+struct BadDiffusion {
+  const char *name;
+  std::vector<std::string> commands;
+  const char *expect;
+};
+class DiffusionBadInputs : public ::testing::TestWithParam<BadDiffusion> {};
+
+TEST_P(DiffusionBadInputs, GiveAClearError)
+{
+  const auto &b = GetParam();
+  const std::vector<std::string> setup = {
+      "units lj", "atom_style atomic", "atom_modify map array", "boundary p p p", "read_data " + GLASS,
+      "neighbor 0.0 bin", "fix fl all hypdiff/fluid static yes", "set group all d_u 1.0",
+      "pair_style hypdiff neighbors 64", "pair_coeff * *"};
+  const std::string msg = error_of(setup, b.commands);
+  EXPECT_NE(msg.find(b.expect), std::string::npos) << b.name << ": got '" << msg << "'";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Diffusion, DiffusionBadInputs,
+    ::testing::Values(
+        BadDiffusion{"negative_kappa", {"fix d all hypdiff/diffusion kappa_par -1 tau 1 align isotropic"},
+                     "kappa_par must be >= 0"},
+        BadDiffusion{"negative_tau", {"fix d all hypdiff/diffusion kappa_par 1 tau -1 align isotropic"},
+                     "tau must be > 0"},
+        BadDiffusion{"zero_speed", {"fix d all hypdiff/diffusion kappa_par 1 speed 0 align isotropic"},
+                     "speed must be > 0"},
+        BadDiffusion{"missing_kappa", {"fix d all hypdiff/diffusion tau 1 align isotropic"},
+                     "kappa_par is required"},
+        BadDiffusion{"tau_and_speed", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 speed 1"},
+                     "exactly one of tau or speed"},
+        BadDiffusion{"no_tau", {"fix d all hypdiff/diffusion kappa_par 1"}, "exactly one of tau or speed"},
+        BadDiffusion{"parabolic_with_tau", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 mode parabolic"},
+                     "mode parabolic takes no tau"},
+        BadDiffusion{"unknown_mode", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 mode elliptic"},
+                     "mode: unknown value 'elliptic' (allowed: hyperbolic, parabolic)"},
+        BadDiffusion{"unknown_align", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align sideways"},
+                     "align: unknown value 'sideways' (allowed: field, fixed, isotropic)"},
+        BadDiffusion{"zero_fixed_dir", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align fixed 0 0 0"},
+                     "direction must be non-zero"},
+        BadDiffusion{"unknown_bzero", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 bzero maybe"},
+                     "bzero: unknown value 'maybe' (allowed: none, isotropic)"},
+        BadDiffusion{"unknown_vdiss", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 vdiss fast"},
+                     "vdiss: unknown value 'fast' (allowed: min, sound, signal)"},
+        BadDiffusion{"unknown_keyword", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 flux yes"},
+                     "Unknown fix hypdiff/diffusion keyword 'flux' (allowed: field, kappa_par"},
+        BadDiffusion{"iso_with_kperp",
+                     {"fix d all hypdiff/diffusion kappa_par 1 kappa_perp 1 tau 1 align isotropic"},
+                     "kappa_perp is not used"},
+        BadDiffusion{"missing_bfield",
+                     {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align field B", "run 0"},
+                     "d2_B is not a per-atom double array with 3 columns"},
+        BadDiffusion{"missing_field",
+                     {"fix d all hypdiff/diffusion field ecr kappa_par 1 tau 1 align isotropic", "run 0"},
+                     "d_ecr is not a per-atom double vector"},
+        BadDiffusion{"missing_variable",
+                     {"fix d all hypdiff/diffusion kappa_par v_nope tau 1 align isotropic", "run 0"},
+                     "variable nope does not exist"},
+        BadDiffusion{"equal_style_variable",
+                     {"variable k equal 1.0",
+                      "fix d all hypdiff/diffusion kappa_par v_k tau 1 align isotropic", "run 0"},
+                     "variable k is not atom-style"},
+        BadDiffusion{"negative_kappa_atom",
+                     {"variable k atom 1.0-2.0*(id==17)",
+                      "fix d all hypdiff/diffusion kappa_par v_k tau 1 align isotropic", "run 0"},
+                     "atom 17 has an invalid kappa_par"},
+        BadDiffusion{"u_not_positive",
+                     {"set atom 42 d_u -1.0", "fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic",
+                      "run 0"},
+                     "atom 42 needs u > 0"},
+        BadDiffusion{"no_fluid_pair_first",
+                     {"pair_style lj/cut 1.0", "pair_coeff * * 1 1",
+                      "fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic", "run 0"},
+                     "pair_style hypdiff"},
+        BadDiffusion{"error_unknown_problem", {"compute e all hypdiff/error u sphere kappa 1"},
+                     "unknown problem 'sphere' (allowed: slab, ring, pulse)"},
+        BadDiffusion{"error_missing_kappa", {"compute e all hypdiff/error u slab tau 1"},
+                     "keyword kappa is required"},
+        BadDiffusion{"error_hyperbolic_no_tau", {"compute e all hypdiff/error u ring kappa 1"},
+                     "model hyperbolic needs tau > 0"},
+        BadDiffusion{"error_unknown_keyword", {"compute e all hypdiff/error u ring kappa 1 tau 1 uL 3"},
+                     "unknown keyword 'uL' (allowed: kappa, tau, model, t0, ubg"},
+        BadDiffusion{"error_bad_axis", {"compute e all hypdiff/error u slab kappa 1 tau 1 axis w"},
+                     "axis: unknown value 'w' (allowed: x, y, z)"}),
+    [](const auto &info) { return std::string(info.param.name); });
