@@ -56,6 +56,7 @@ variable outside atom "((v_r <= 0.5) || (v_r >= 0.7))*mass*(d_u - 10.0)"
 compute outside all reduce sum v_outside
 
 run 0 post no
+variable e0 equal $(f_diff[2]:%.17g)
 variable excess0 equal f_diff[2]-10.0*mass[1]*atoms
 variable excess0 equal ${excess0}
 variable nsteps equal ceil(${tend}/f_diff)
@@ -67,5 +68,5 @@ thermo $(ceil(v_nsteps/5))
 shell mkdir -p ${out}
 timer sync
 run ${nsteps}
-print "RESULT test=ring tag=${tag} particles=$(atoms) nngb=${nngb} steps=${nsteps} dt=${dt} L1=$(c_err[1]:%.6e) L2=$(c_err[2]:%.6e) Linf=$(c_err[3]:%.6e) energy=$(f_diff[2]:%.15e) umin=$(f_diff[3]:%.8f) umax=$(f_diff[4]:%.8f) outside=$(c_outside/v_excess0:%.4f)"
+print "RESULT test=ring tag=${tag} particles=$(atoms) nngb=${nngb} steps=${nsteps} dt=${dt} L1=$(c_err[1]:%.6e) L2=$(c_err[2]:%.6e) Linf=$(c_err[3]:%.6e) energy=$(f_diff[2]:%.15e) drift=$((f_diff[2]-v_e0)/v_e0:%.3e) umin=$(f_diff[3]:%.8f) umax=$(f_diff[4]:%.8f) outside=$(c_outside/v_excess0:%.4f)"
 write_dump all custom ${out}/${tag}.dump id x y z d_u c_err modify sort id
