@@ -16,9 +16,10 @@ namespace {
 // The 10^3 test glass (spacing 1), static, with a field d2_B and one diffusion channel.
 void diffusion_scene(Lmp &l, const std::string &gradient, const std::string &uinit,
                      const std::string &bx, const std::string &by, const std::string &bz,
-                     const std::string &fix_args)
+                     const std::string &fix_args, const std::vector<std::string> &after_read = {})
 {
   read_glass(l);
+  l.cmds(after_read);
   l.cmds({"neighbor 0.0 bin", "fix fl all hypdiff/fluid static yes",
           "fix Bf all property/atom d2_B 3 ghost yes",
           "pair_style hypdiff kernel wendland/c4 neighbors 64 gradient " + gradient, "pair_coeff * *",
@@ -189,6 +190,105 @@ TEST(Parameters, VaryingKappaSetsTheStepLimit)
 }
 
 // ---------------------------------------------------------------------------------------------
+// several channels coexist; the exact-solution compute; step control
+// ---------------------------------------------------------------------------------------------
+
+TEST(Channels, SecondFieldDiffusesIndependentlyOfTheFirst)
+{
+  // channel 2 (a cosmic-ray-like d_ecr, isotropic) in a run that also diffuses u must evolve
+  // exactly as in a run where it is the only channel
+  const std::vector<std::string> ecr = {"fix E all property/atom d_ecr ghost yes",
+                                        "variable e0 atom 1.0+(y>5)", "set group all d_ecr v_e0"};
+  auto ecr_field = [](Lmp &l) {
+    std::vector<double> out(l.lmp->atom->natoms);
+    int flag, cols;
+    const int k = l.lmp->atom->find_custom("ecr", flag, cols);
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i) out[l.lmp->atom->tag[i] - 1] = l.lmp->atom->dvector[k][i];
+    return out;
+  };
+  Lmp both, alone;
+  diffusion_scene(both, "lesph", UINIT_SMOOTH, "1", "0", "0", "kappa_par 1.0 tau 1.0 align field B", ecr);
+  both.cmds({"fix diff2 all hypdiff/diffusion field ecr kappa_par 0.3 tau 0.5 align isotropic",
+             "timestep 0.1", "run 20 post no"});
+  diffusion_scene(alone, "lesph", UINIT_SMOOTH, "1", "0", "0",
+                  "field ecr kappa_par 0.3 tau 0.5 align isotropic", ecr);
+  alone.cmds({"timestep 0.1", "run 20 post no"});
+  EXPECT_LT(max_abs_diff(ecr_field(both), ecr_field(alone)), 1e-14);
+  EXPECT_GT(max_abs_diff(ecr_field(both), [&] {
+              std::vector<double> e0(both.lmp->atom->natoms);
+              for (int i = 0; i < both.lmp->atom->nlocal; ++i)
+                e0[both.lmp->atom->tag[i] - 1] = 1.0 + (both.lmp->atom->x[i][1] > 5 ? 1.0 : 0.0);
+              return e0;
+            }()),
+            1e-2);
+  // each channel has its own flux array
+  int flag, cols;
+  EXPECT_GE(both.lmp->atom->find_custom("flux_u", flag, cols), 0);
+  EXPECT_GE(both.lmp->atom->find_custom("flux_ecr", flag, cols), 0);
+}
+
+TEST(ExactCompute, PulseSetToTheExactSolutionHasZeroError)
+{
+  // u set to the parabolic pulse at t = 0.5 (kappa 0.2, sigma0 0.7: images in the 10-box are
+  // below ~1e-8 there and the compute, which sums them, must agree with the formula to that);
+  // with t0 = -0.5 the compute evaluates the same solution at the same time
+  Lmp l;
+  read_glass(l);
+  l.cmds({"neighbor 0.0 bin", "fix fl all hypdiff/fluid static yes", "pair_style hypdiff neighbors 64",
+          "pair_coeff * *", "variable s2 equal 0.49+2*0.2*0.5",
+          // (LAMMPS: unary minus binds tighter than ^, so -(x-5)^2 would be +(x-5)^2)
+          "variable u0 atom 1.0+2.0*0.7/sqrt(v_s2)*exp(-((x-5)^2)/(2*v_s2))*exp(-((y-5)^2+(z-5)^2)/0.98)",
+          "set group all d_u v_u0",
+          "compute e all hypdiff/error u pulse kappa 0.2 model parabolic sigma0 0.7 u0 1.0 A 2.0 "
+          "center 5 5 5 t0 -0.5",
+          "compute f all hypdiff/error u pulse kappa 0.2 model parabolic sigma0 0.7 u0 1.0 A 2.0 "
+          "center 5 5 5",
+          "thermo_style custom step c_e[1] c_f[1]", "run 0 post no"});
+  EXPECT_LT(l.eval("c_e[3]"), 1e-8);    // measured 2.4e-9 (the x images)
+  EXPECT_NEAR(l.eval("c_e[4]"), 1000.0, 0.0);
+  EXPECT_NEAR(l.eval("c_e[5]"), 0.5, 1e-15);
+  EXPECT_GT(l.eval("c_f[1]"), 1e-3);    // the same field against t = 0 is clearly off
+}
+
+TEST(StepControl, DtresetTakesTheSmallestLimitOfAllChannels)
+{
+  // the channel with dtreset yes is defined first, the faster one second: the step must still
+  // be the smaller limit from the first step on
+  Lmp l;
+  diffusion_scene(l, "lesph", UINIT_SMOOTH, "1", "0", "0",
+                  "kappa_par 1.0 tau 1.0 align field B dtreset yes",
+                  {"fix E all property/atom d_ecr ghost yes"});
+  l.cmds({"set group all d_ecr 1.0", "fix diff2 all hypdiff/diffusion field ecr kappa_par 16 tau 1 align isotropic",
+          "timestep 100.0", "run 1 post no"});
+  const double lim1 = l.eval("f_diff"), lim2 = l.eval("f_diff2");
+  EXPECT_LT(lim2, lim1);
+  EXPECT_DOUBLE_EQ(l.eval("dt"), lim2);
+  EXPECT_NEAR(l.eval("time"), lim2, 1e-14);    // the first step already used it
+}
+
+TEST(StepControl, ValuesBeforeTheFirstRunAreZeroNotACrash)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"neighbor 0.0 bin", "fix fl all hypdiff/fluid static yes", "pair_style hypdiff neighbors 64",
+          "pair_coeff * *", "set group all d_u 1.0",
+          "fix diff all hypdiff/diffusion kappa_par 1 tau 1 align isotropic"});
+  for (int k = 1; k <= 8; ++k) EXPECT_EQ(l.eval("f_diff[" + std::to_string(k) + "]"), 0.0);
+  EXPECT_EQ(l.eval("f_diff"), 0.0);
+}
+
+TEST(Parameters, SpeedWithZeroKappaMeansNoDiffusionThere)
+{
+  Lmp l;
+  l.cmd("variable kap atom 1.0*(x<5)");
+  diffusion_scene(l, "lesph", "1.0+(y>5)", "1", "0", "0", "kappa_par v_kap speed 1.0 align isotropic");
+  const std::vector<double> u0 = field_u(l);
+  l.cmds({"timestep $(f_diff)", "run 10 post no"});
+  const std::vector<double> u1 = field_u(l);
+  EXPECT_GT(max_abs_diff(u1, u0), 1e-2);
+}
+
+// ---------------------------------------------------------------------------------------------
 // bad inputs and invalid states give clear errors
 // ---------------------------------------------------------------------------------------------
 
@@ -236,6 +336,9 @@ INSTANTIATE_TEST_SUITE_P(
                      "bzero: unknown value 'maybe' (allowed: none, isotropic)"},
         BadDiffusion{"unknown_vdiss", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 vdiss fast"},
                      "vdiss: unknown value 'fast' (allowed: min, sound, signal)"},
+        BadDiffusion{"parabolic_signal_speed",
+                     {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic vdiss signal alpha 1"},
+                     "vdiss signal needs mode hyperbolic"},
         BadDiffusion{"unknown_keyword", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 flux yes"},
                      "Unknown fix hypdiff/diffusion keyword 'flux' (allowed: field, kappa_par"},
         BadDiffusion{"iso_with_kperp",

@@ -65,7 +65,7 @@ timestep ${dt}
 thermo_style custom step time f_diff[1] f_diff[2] f_diff[3] f_diff[4] c_err[1] c_err[2] c_err[3]
 thermo_modify format float %.10g
 thermo $(ceil(v_nsteps/5))
-shell mkdir -p ${out}
+shell mkdir ${out}
 timer sync
 run ${nsteps}
 print "RESULT test=ring tag=${tag} particles=$(atoms) nngb=${nngb} steps=${nsteps} dt=${dt} L1=$(c_err[1]:%.6e) L2=$(c_err[2]:%.6e) Linf=$(c_err[3]:%.6e) energy=$(f_diff[2]:%.15e) drift=$((f_diff[2]-v_e0)/v_e0:%.3e) umin=$(f_diff[3]:%.8f) umax=$(f_diff[4]:%.8f) outside=$(c_outside/v_excess0:%.4f)"

@@ -192,6 +192,9 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
   } else if (tau_p.given || speed_p.given) {
     error->all(FLERR, "fix hypdiff/diffusion mode parabolic takes no tau or speed (tau = 0)");
   }
+  if (mode == Mode::PARABOLIC && speed_rule == SpeedRule::SIGNAL && alpha > 0.0)
+    error->all(FLERR, "fix hypdiff/diffusion vdiss signal needs mode hyperbolic (sqrt(kappa/tau) is "
+               "infinite at tau = 0); use vdiss min or sound, or alpha 0");
   if (align == Align::ISOTROPIC && kperp_p.given)
     error->all(FLERR, "fix hypdiff/diffusion align isotropic: kappa_perp is not used (D = kappa_par I)");
 }
@@ -370,7 +373,9 @@ void FixHypDiffDiffusion::evaluate_parameters()
     for (int i = 0; i < n; ++i) tau[i] = tau[i] > 0.0 ? kpar[i] / (tau[i] * tau[i]) : tau[i];
   }
 
-  // every local atom of the group needs kappa >= 0 and (hyperbolic) tau > 0, all finite
+  // every local atom of the group needs kappa >= 0 and (hyperbolic) tau > 0, all finite; with
+  // speed, an atom with kappa = 0 gets tau = 0 (no diffusion there: the flux stays zero)
+  auto speed_ok = [&](int i) { return tau[i] == 0.0; };
   const int *mask = atom->mask;
   tagint bad = 0;
   double badv = 0.0;
@@ -379,7 +384,8 @@ void FixHypDiffDiffusion::evaluate_parameters()
     if (!(mask[i] & groupbit)) continue;
     if (!(kpar[i] >= 0.0) || !std::isfinite(kpar[i])) bad = atom->tag[i], badv = kpar[i], what = "kappa_par";
     else if (!(kperp[i] >= 0.0) || !std::isfinite(kperp[i])) bad = atom->tag[i], badv = kperp[i], what = "kappa_perp";
-    else if (mode == Mode::HYPERBOLIC && (!(tau[i] > 0.0) || !std::isfinite(tau[i])))
+    else if (mode == Mode::HYPERBOLIC && (!(tau[i] > 0.0) || !std::isfinite(tau[i])) &&
+             !(speed_p.given && kpar[i] == 0.0 && kperp[i] == 0.0 && speed_ok(i)))
       bad = atom->tag[i], badv = tau[i], what = tau_p.given ? "tau" : "speed (tau = kappa_par/speed^2)";
   }
   int anybad = bad ? 1 : 0, allbad;
@@ -463,6 +469,10 @@ void FixHypDiffDiffusion::build_pair_list()
     });
     pair_num[i] = static_cast<int>(pairs.size()) - pair_first[i];
   }
+  // per-atom masses (local + ghost), so that the pair loops index one array
+  const int nall = atom->nlocal + atom->nghost;
+  pmass.resize(nall);
+  for (int i = 0; i < nall; ++i) pmass[i] = pair->mass_of(i);
   pairs_geometry = pair->geometry_evaluations;
   pairs_step = update->ntimestep;
 }
@@ -493,6 +503,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
   tagint badcs = 0;
   double badu = 0.0;
   double dtmin = std::numeric_limits<double>::infinity();
+  const double *mass = pmass.data();
 
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) {
@@ -508,9 +519,9 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
     for (int k = 0; k < pair_num[i]; ++k, ++p) {
       const int j = p->j;
       const double du = u[j] - u[i];
-      const double Vj = pair->mass_of(j) / (volume_j ? rho[j] : rho[i]);
+      const double Vj = mass[j] / (volume_j ? rho[j] : rho[i]);
       const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
-      sum_grad.noalias() += (pair->mass_of(j) / rho[j] * du * p->w_r) * rij;
+      sum_grad.noalias() += (mass[j] / rho[j] * du * p->w_r) * rij;
       if (with_flux_target) {
         DiffusionTensor Dj;
         Dj.b = Vec3(dten[j][0], dten[j][1], dten[j][2]), Dj.kpar = dten[j][3], Dj.kperp = dten[j][4];
@@ -550,45 +561,51 @@ void FixHypDiffDiffusion::pass_b()
 {
   const double *u = field();
   const double *rho = fluid->rho();
-  const double *h = fluid->h();
   const int *mask = atom->mask;
-  double **F = flux();
+  const double *F = flux()[0];    // contiguous: row i at 3 i
+  const double *gu = grad_u[0];
+  const double *vd = vdiss;
+  const double *mass = pmass.data();
   const double a = effective_alpha();
-  for (int i = 0; i < atom->nlocal; ++i) {
+  const bool dissipate = a > 0.0, reconstruct = recon;
+  double n_active = 0.0, n_zeroed = 0.0, n_capped = 0.0;    // locals: no aliasing with dudt
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; ++i) {
     dudt[i] = 0.0;
     if (!(mask[i] & groupbit)) continue;
-    const Vec3 Fi(F[i][0], F[i][1], F[i][2]);
-    const Vec3 gui(grad_u[i][0], grad_u[i][1], grad_u[i][2]);
+    const Vec3 Fi(F[3 * i], F[3 * i + 1], F[3 * i + 2]);
+    const Vec3 gui(gu[3 * i], gu[3 * i + 1], gu[3 * i + 2]);
+    const double ui = u[i], rhoi = rho[i], vi = vd[i];
     double sum = 0.0;
     const PairRecord *p = pairs.data() + pair_first[i];
-    for (int k = 0; k < pair_num[i]; ++k, ++p) {
+    const PairRecord *const end = p + pair_num[i];
+    for (; p < end; ++p) {
       const int j = p->j;
-      const double mj = pair->mass_of(j);
+      const double mj = mass[j];
       const Vec3 gbar(p->gbar[0], p->gbar[1], p->gbar[2]);
-      sum += flux_divergence_pair(mj, rho[i], rho[j], Fi, Vec3(F[j][0], F[j][1], F[j][2]), gbar);
-      if (a > 0.0) {
-        const double delta = u[i] - u[j];
-        double jump = delta;
-        if (recon && delta != 0.0) {
-          const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
-          const double ai = gui.dot(rij);
-          const double bj = grad_u[j][0] * rij(0) + grad_u[j][1] * rij(1) + grad_u[j][2] * rij(2);
-          const double phi = pair_limiter(ai, bj);
-          double ui_star, uj_star;
-          midpoint_values(u[i], u[j], ai, bj, phi, ui_star, uj_star);
-          jump = clamp_jump(delta, ui_star - uj_star);
-          clamp_active += 1.0;
-          if (jump == 0.0) clamp_zeroed += 1.0;
-          else if (jump == delta && std::fabs(ui_star - uj_star) > std::fabs(delta)) clamp_capped += 1.0;
-        }
-        if (jump != 0.0)
-          sum += dissipation_pair(mj, 0.5 * (rho[i] + rho[j]), a, 0.5 * (vdiss[i] + vdiss[j]), jump,
-                                  p->geom);
+      sum += flux_divergence_pair(mj, rhoi, rho[j], Fi, Vec3(F[3 * j], F[3 * j + 1], F[3 * j + 2]), gbar);
+      if (!dissipate) continue;
+      const double delta = ui - u[j];
+      if (delta == 0.0) continue;
+      double jump = delta;
+      if (reconstruct) {
+        const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
+        const double ai = gui.dot(rij);
+        const double bj = gu[3 * j] * rij(0) + gu[3 * j + 1] * rij(1) + gu[3 * j + 2] * rij(2);
+        const double phi = pair_limiter(ai, bj);
+        double ui_star, uj_star;
+        midpoint_values(ui, u[j], ai, bj, phi, ui_star, uj_star);
+        const double dstar = ui_star - uj_star;
+        jump = clamp_jump(delta, dstar);
+        n_active += 1.0;
+        n_zeroed += jump == 0.0 ? 1.0 : 0.0;
+        n_capped += (jump != 0.0 && std::fabs(dstar) > std::fabs(delta)) ? 1.0 : 0.0;
       }
+      sum += dissipation_pair(mj, 0.5 * (rhoi + rho[j]), a, 0.5 * (vi + vd[j]), jump, p->geom);
     }
     dudt[i] = sum;
   }
-  (void) h;
+  clamp_active += n_active, clamp_zeroed += n_zeroed, clamp_capped += n_capped;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -620,11 +637,18 @@ void FixHypDiffDiffusion::setup(int)
   ensure_pair_list();
   pass_a(true);
   if (mode == Mode::PARABOLIC) kick(0.0);    // F = -G, consistent with what the step will use
-  if (dtreset) end_of_step();
+  // a channel set up after the one with dtreset yes must still lower the step
+  bool any_reset = false;
+  for (auto *f : modify->get_fix_by_style("^hypdiff/diffusion$"))
+    any_reset |= dynamic_cast<FixHypDiffDiffusion *>(f)->dtreset;
+  if (any_reset) end_of_step();
   const double dtl = dt_limit();
-  if (comm->me == 0 && update->dt > dtl * (1.0 + 1e-12))
+  if (!any_reset && comm->me == 0 && update->dt > dtl * (1.0 + 1e-12))
     error->warning(FLERR, "fix hypdiff/diffusion {}: timestep {} exceeds the stability limit {} "
-                   "(courant {}); use timestep <= f_{} or dtreset yes", id, update->dt, dtl, courant, id);
+                   "({}); use timestep <= f_{} or dtreset yes", id, update->dt, dtl,
+                   mode == Mode::HYPERBOLIC ? fmt::format("courant {}", courant)
+                                            : fmt::format("courant {}, courant_parabolic {}", courant, courant_parabolic),
+                   id);
 }
 
 void FixHypDiffDiffusion::initial_integrate(int)
@@ -670,6 +694,10 @@ void FixHypDiffDiffusion::post_force(int)
   comm_stage = COMM_FIELD;
   comm->forward_comm(this, 1);
   if (reevaluate && !reneighbored) {
+    if (align == Align::FIELD) {
+      comm_stage = COMM_BFIELD;
+      comm->forward_comm(this, 3);
+    }
     evaluate_parameters();
     build_tensors();
   }
@@ -711,6 +739,7 @@ double FixHypDiffDiffusion::dt_limit() const
 
 double FixHypDiffDiffusion::compute_scalar()
 {
+  if (nmax == 0) return 0.0;    // before the first run
   return dt_limit();
 }
 
@@ -719,6 +748,8 @@ double FixHypDiffDiffusion::compute_scalar()
 // 8 steps done
 double FixHypDiffDiffusion::compute_vector(int n)
 {
+  // before the first run (no init, no arrays): nothing to report yet
+  if (index_field < 0 || nmax == 0) return n == 7 ? static_cast<double>(steps_done) : 0.0;
   const double *u = field();
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;

@@ -26,6 +26,7 @@ FixStyle(hypdiff/diffusion,FixHypDiffDiffusion);
 #include "fix.h"
 #include "hypdiff_diffusion.h"
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,8 +50,9 @@ class FixHypDiffDiffusion : public Fix {
   void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
 
-  // largest stable step of this channel (global), as set at the last pass A
+  // largest stable step of this channel (global), as set at the last pass A (inf before)
   double dt_limit() const;
+  bool dtreset = false;
 
   enum class Mode { HYPERBOLIC, PARABOLIC };
   enum class Align { FIELD, FIXED, ISOTROPIC };
@@ -85,7 +87,6 @@ class FixHypDiffDiffusion : public Fix {
   double gamma = 5.0 / 3.0;
   double epsilon = 0.01;
   double courant = 0.3, courant_parabolic = 0.1;
-  bool dtreset = false;
 
   // ---- per-atom state ----
   char *id_flux = nullptr;
@@ -110,12 +111,13 @@ class FixHypDiffDiffusion : public Fix {
   };
   std::vector<PairRecord> pairs;
   std::vector<int> pair_first, pair_num;
+  std::vector<double> pmass;      // masses of local + ghost atoms, with the pair list
   bigint pairs_geometry = -1;     // pair->geometry_evaluations the list was built from
   bigint pairs_step = -1;
   bool lesph = true;
 
   // ---- diagnostics ----
-  double dt_limit_local = 0.0;
+  double dt_limit_local = std::numeric_limits<double>::infinity();
   double clamp_zeroed = 0.0, clamp_capped = 0.0, clamp_active = 0.0;
   bigint steps_done = 0;
 

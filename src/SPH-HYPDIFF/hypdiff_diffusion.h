@@ -64,7 +64,8 @@ inline Vec3 pair_tensor_apply(const DiffusionTensor &Di, const DiffusionTensor &
 
 // Eqs 15-16, one semi-implicit kick of the flux over dt_kick (half a step in the KDK scheme):
 //   F' = [F - (dt/tau) G] / (1 + dt/tau),
-// exact for the relaxation term at any dt/tau; tau <= 0 is the parabolic limit F' = -G.
+// backward Euler in the relaxation term: unconditionally stable and monotone for any dt/tau
+// (no overshoot of -G); tau <= 0 is the parabolic limit F' = -G.
 inline double flux_kick(double F, double G, double dt_kick, double tau)
 {
   if (!(tau > 0.0)) return -G;
