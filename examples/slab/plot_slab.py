@@ -1,0 +1,110 @@
+#!/usr/bin/python3
+"""Diffusing slab: u against x, with the exact telegraph solution.
+
+usage: /usr/bin/python3 plot_slab.py DUMP [DUMP ...] [-o OUT.png] [--bins N] [--xlim A B]
+
+Each DUMP is a file written by in.slab (out/<tag>.dump, columns id x y z d_u c_err, where c_err
+is the exact value of compute hypdiff/error).  c_err is 0 for atoms outside the compute's group
+(in.slab: |x| >= 2.5, near the periodic second step), so the exact curve and the error are drawn
+only where c_err != 0.
+
+Top panel: u of every particle (scatter, first dump only), the mean of u in slices of x
+(binned over y and z), and the exact curve.  Bottom panel: the binned u - exact.  With several
+dumps (e.g. the four variants) their binned profiles are overlaid.  The title gives the L1 error
+recomputed from the dump, which should match the RESULT line of the run.
+
+The PNG is written next to the first dump (<dump without .dump>.png) unless -o is given.
+"""
+import argparse
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def read_dump(path):
+    """Columns (dict name -> array) and box bounds of the last snapshot of a LAMMPS text dump."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    starts = [i for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")]
+    if not starts:
+        raise SystemExit(f"{path}: not a LAMMPS text dump")
+    lines = lines[starts[-1]:]
+    n = int(lines[lines.index("ITEM: NUMBER OF ATOMS") + 1])
+    kb = next(i for i, l in enumerate(lines) if l.startswith("ITEM: BOX BOUNDS"))
+    box = np.array([list(map(float, lines[kb + 1 + d].split()[:2])) for d in range(3)])
+    ka = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
+    names = lines[ka].split()[2:]
+    data = np.loadtxt(lines[ka + 1:ka + 1 + n], ndmin=2)
+    for need in ("x", "y", "z", "d_u", "c_err"):
+        if need not in names:
+            raise SystemExit(f"{path}: column {need} missing (has {' '.join(names)})")
+    return {c: data[:, k] for k, c in enumerate(names)}, box
+
+
+def binned_mean(x, v, edges):
+    idx = np.digitize(x, edges) - 1
+    ok = (idx >= 0) & (idx < len(edges) - 1)
+    s = np.bincount(idx[ok], weights=v[ok], minlength=len(edges) - 1)
+    c = np.bincount(idx[ok], minlength=len(edges) - 1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return s / c, c
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("dumps", nargs="+", help="dump file(s) written by in.slab")
+    ap.add_argument("-o", "--out", help="output PNG (default: next to the first dump)")
+    ap.add_argument("--bins", type=int, default=0,
+                    help="number of x slices (default: one per mean particle spacing)")
+    ap.add_argument("--xlim", type=float, nargs=2, metavar=("A", "B"), help="x range to show")
+    args = ap.parse_args()
+    out = args.out or os.path.splitext(args.dumps[0])[0] + ".png"
+
+    fig, (ax, axe) = plt.subplots(2, 1, figsize=(9, 7), sharex=True,
+                                  gridspec_kw={"height_ratios": [3, 1.4]})
+    titles = []
+    for k, path in enumerate(args.dumps):
+        d, box = read_dump(path)
+        x, u, ex = d["x"], d["d_u"], d["c_err"]
+        lab = os.path.splitext(os.path.basename(path))[0]
+        vol = np.prod(box[:, 1] - box[:, 0])
+        spacing = (vol / len(x)) ** (1.0 / 3.0)
+        nb = args.bins or max(10, int(round((box[0, 1] - box[0, 0]) / spacing)))
+        edges = np.linspace(box[0, 0], box[0, 1], nb + 1)
+        mid = 0.5 * (edges[1:] + edges[:-1])
+        ub, _ = binned_mean(x, u, edges)
+        grp = ex != 0.0
+        color = f"C{k}"
+        if k == 0:
+            if len(args.dumps) == 1:
+                ax.scatter(x, u, s=1, color="0.6", alpha=0.3, rasterized=True,
+                           label="particles")
+            o = np.argsort(x[grp])
+            ax.plot(x[grp][o], ex[grp][o], color="k", lw=1.2, label="exact (c_err)")
+        ax.plot(mid, ub, color=color, lw=1.4, drawstyle="steps-mid",
+                label=f"{lab} (mean over y, z)")
+        eb, cnt = binned_mean(x[grp], u[grp] - ex[grp], edges)
+        eb[cnt == 0] = np.nan
+        axe.plot(mid, eb, color=color, lw=1.2, drawstyle="steps-mid", label=lab)
+        if grp.any():
+            titles.append(f"{lab}: L1 = {np.mean(np.abs(u[grp] - ex[grp])):.3e} "
+                          f"over {grp.sum()} atoms")
+    ax.set_ylabel("u")
+    ax.legend(fontsize=7, loc="best")
+    ax.set_title("\n".join(titles), fontsize=8)
+    axe.axhline(0.0, color="k", lw=0.6)
+    axe.set_xlabel("x")
+    axe.set_ylabel("binned u - exact")
+    if args.xlim:
+        axe.set_xlim(*args.xlim)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    print("wrote", out)
+
+
+if __name__ == "__main__":
+    main()
