@@ -95,13 +95,15 @@ TEST(Speeds, Eq12Readings)
 
 TEST(StepLimits, HyperbolicAndParabolic)
 {
-  // signal speed 1 dominates alpha v = 0.5
-  EXPECT_NEAR(hyperbolic_dt_limit(0.1, 1.0, 1.0, 1.0, 0.5, 0.3), 0.03, 1e-15);
+  // signal speed 1 dominates alpha v = 0.5 (wave regime: C h/v = 0.03 > C_par h^2/kappa = 0.004)
+  EXPECT_NEAR(hyperbolic_dt_limit(0.1, 1.0, 1.0, 1.0, 0.5, 0.3, 0.4), 0.03, 1e-15);
   // the dissipation speed dominates (prototype-findings §6 pitfall)
-  EXPECT_NEAR(hyperbolic_dt_limit(0.1, 1.0, 1.0, 2.0, 1.0, 0.3), 0.015, 1e-15);
+  EXPECT_NEAR(hyperbolic_dt_limit(0.1, 1.0, 1.0, 2.0, 1.0, 0.3, 0.4), 0.015, 1e-15);
+  // stiff regime (v tau = 1e-4 < h): the parabolic limit, not h/v = 3e-5
+  EXPECT_NEAR(hyperbolic_dt_limit(0.1, 1.0, 1e-8, 0.0, 0.0, 0.3, 0.4), 0.004, 1e-15);
   EXPECT_NEAR(parabolic_dt_limit(0.1, 0.01, 0.0, 0.0, 0.3, 0.1), 0.1, 1e-15);
   EXPECT_NEAR(parabolic_dt_limit(0.1, 0.01, 1.0, 10.0, 0.3, 0.1), 0.003, 1e-15);
-  EXPECT_TRUE(std::isinf(hyperbolic_dt_limit(0.1, 0.0, 1.0, 0.0, 0.0, 0.3)));
+  EXPECT_TRUE(std::isinf(hyperbolic_dt_limit(0.1, 0.0, 1.0, 0.0, 0.0, 0.3, 0.4)));
 }
 
 // The pair terms of Eqs 6 and 11 evaluated from i's and from j's side cancel exactly, which is
@@ -137,6 +139,18 @@ TEST(PairTerms, AntisymmetricFromBothSides)
     const double duj = side(uj, ui, guj, gui, -rij, Fj, Fi, -gbar, mi, rhoj, rhoi, geom_j);
     EXPECT_NEAR(mi * dui + mj * duj, 0.0, 1e-15 * (std::fabs(mi * dui) + 1.0));
   }
+}
+
+TEST(PairTerms, ConjugateDivergenceIsAntisymmetricAndAdjoint)
+{
+  const Vec3 Fi(0.3, -0.2, 0.5), Fj(-0.1, 0.4, 0.2), gi(-0.7, 0.1, 0.05), gj(-0.6, -0.05, 0.1);
+  const double from_i = flux_divergence_pair_conjugate(1.3, 1.1, 0.9, Fi, Fj, gi, gj);
+  // j's side: its own gradient is -gj (grad_j W(h_j) = -grad_i W(h_j)), i's is -gi
+  const double from_j = flux_divergence_pair_conjugate(0.7, 0.9, 1.1, Fj, Fi, Vec3(-gj), Vec3(-gi));
+  EXPECT_NEAR(0.7 * from_i + 1.3 * from_j, 0.0, 1e-16);
+  // equals the sum form when both gradients are the same
+  EXPECT_NEAR(flux_divergence_pair_conjugate(1.0, 1.0, 1.0, Fi, Fj, gi, gi),
+              flux_divergence_pair(1.0, 1.0, 1.0, Fi, Fj, gi), 1e-16);
 }
 
 TEST(PairTerms, DissipationFlowsFromHotToCold)

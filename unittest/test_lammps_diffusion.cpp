@@ -82,6 +82,7 @@ INSTANTIATE_TEST_SUITE_P(
                       ConservationCase{"hyp_sph_recon", "sph", "tau 1.0 recon yes"},
                       ConservationCase{"hyp_lesph_norecon", "lesph", "tau 1.0 recon no"},
                       ConservationCase{"hyp_sph_own_tensor", "sph", "tau 1.0 dtensor own volume rhoi"},
+                      ConservationCase{"hyp_lesph_conjugate", "lesph", "tau 1.0 divergence conjugate diss_gradient pair"},
                       ConservationCase{"par_lesph", "lesph", "mode parabolic courant_parabolic 0.05"},
                       ConservationCase{"par_sph_dissipation", "sph", "mode parabolic alpha 0.5 recon yes"}),
     [](const auto &info) { return std::string(info.param.name); });
@@ -339,6 +340,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadDiffusion{"parabolic_signal_speed",
                      {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic vdiss signal alpha 1"},
                      "vdiss signal needs mode hyperbolic"},
+        BadDiffusion{"unknown_divergence", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 divergence mean"},
+                     "divergence: unknown value 'mean' (allowed: sum, conjugate)"},
+        BadDiffusion{"unknown_diss_gradient", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 diss_gradient c"},
+                     "diss_gradient: unknown value 'c' (allowed: kernel, pair)"},
         BadDiffusion{"unknown_keyword", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 flux yes"},
                      "Unknown fix hypdiff/diffusion keyword 'flux' (allowed: field, kappa_par"},
         BadDiffusion{"iso_with_kperp",

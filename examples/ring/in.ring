@@ -14,8 +14,8 @@ variable tau      index 0.1
 variable mode     index hyperbolic   # hyperbolic | parabolic (explicit baseline, tau -> 0)
 variable tend     index 10.0
 variable courant  index 0.3
-variable cpar     index 0.1          # courant_parabolic (mode parabolic)
-variable alpha    index default      # default: 1 with recon, 0.5 without (0 parabolic)
+variable cpar     index 0.4          # courant_parabolic (parabolic mode, and the stiff regime of hyperbolic)
+variable alpha    index -1           # < 0: the fix default (1 with recon, 0.5 without, 0 parabolic)
 variable out      index out
 variable tag      index ring_N${N}_${gradient}_recon${recon}_${dtensor}_n${nngb}_tau${tau}_${mode}
 
@@ -44,11 +44,11 @@ set group all d_u v_uinit
 set group all d2_B[1] v_bx
 set group all d2_B[2] v_by
 
-if "${alpha} == default" then "variable akw string ''" else "variable akw string 'alpha ${alpha}'"
+if "${alpha} < 0" then "variable akw string ''" else "variable akw string 'alpha ${alpha}'"
 if "${mode} == parabolic" then &
   "fix diff all hypdiff/diffusion kappa_par ${kappa} kappa_perp 0 mode parabolic align field B recon ${recon} dtensor ${dtensor} courant ${courant} courant_parabolic ${cpar} ${akw}" &
 else &
-  "fix diff all hypdiff/diffusion kappa_par ${kappa} kappa_perp 0 tau ${tau} align field B recon ${recon} dtensor ${dtensor} courant ${courant} ${akw}"
+  "fix diff all hypdiff/diffusion kappa_par ${kappa} kappa_perp 0 tau ${tau} align field B recon ${recon} dtensor ${dtensor} courant ${courant} courant_parabolic ${cpar} ${akw}"
 if "${mode} == parabolic" then "compute err all hypdiff/error u ring kappa ${kappa} model parabolic images 1" &
   else "compute err all hypdiff/error u ring kappa ${kappa} tau ${tau} images 1"
 # heat outside the annulus, as a fraction of the initial excess (prototype-findings §3.2)

@@ -31,7 +31,7 @@ using namespace HypDiff;
 
 static constexpr const char *KEYWORDS =
     "field, kappa_par, kappa_perp, tau, speed, mode, align, bzero, bmin, every, recon, "
-    "recon_gradient, dtensor, volume, alpha, beta, vdiss, gamma, epsilon, courant, "
+    "recon_gradient, dtensor, volume, divergence, diss_gradient, alpha, beta, vdiss, gamma, epsilon, courant, "
     "courant_parabolic, dtreset";
 
 /* ---------------------------------------------------------------------- */
@@ -140,6 +140,14 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
     } else if (strcmp(kw, "volume") == 0) {
       need(iarg, 2, kw);
       volume_j = choice(kw, arg[iarg + 1], {"rhoj", "rhoi"}) == 0;
+      iarg += 2;
+    } else if (strcmp(kw, "divergence") == 0) {
+      need(iarg, 2, kw);
+      divergence_sum = choice(kw, arg[iarg + 1], {"sum", "conjugate"}) == 0;
+      iarg += 2;
+    } else if (strcmp(kw, "diss_gradient") == 0) {
+      need(iarg, 2, kw);
+      diss_kernel = choice(kw, arg[iarg + 1], {"kernel", "pair"}) == 0;
       iarg += 2;
     } else if (strcmp(kw, "alpha") == 0) {
       need(iarg, 2, kw);
@@ -464,7 +472,10 @@ void FixHypDiffDiffusion::build_pair_list()
       const double hbar = 0.5 * (h[i] + h[j]);
       for (int d = 0; d < 3; ++d) p.rij[d] = rij(d), p.gf[d] = gf(d), p.gbar[d] = gbar(d);
       p.w_r = wri;
-      p.geom = dissipation_geometry(rij, gbar, hbar, epsilon);
+      // Eq. 11 with the LESPH gbar is anti-diffusive for a pair where r_ij.gbar > 0, which
+      // strongly distorted sets produce (random positions, density jumps: tools/stability);
+      // the plain kernel average keeps every pair dissipative
+      p.geom = dissipation_geometry(rij, diss_kernel ? Vec3(0.5 * (gi + gj)) : gbar, hbar, epsilon);
       pairs.push_back(p);
     });
     pair_num[i] = static_cast<int>(pairs.size()) - pair_first[i];
@@ -543,7 +554,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
     vdiss[i] = a > 0.0 ? dissipation_speed(kpar[i], tau[i], cs, beta, speed_rule) : 0.0;
     const double kmax = std::max(kpar[i], kperp[i]);
     const double dti = mode == Mode::HYPERBOLIC
-        ? hyperbolic_dt_limit(h[i], kmax, tau[i], a, vdiss[i], courant)
+        ? hyperbolic_dt_limit(h[i], kmax, tau[i], a, vdiss[i], courant, courant_parabolic)
         : parabolic_dt_limit(h[i], kmax, a, vdiss[i], courant, courant_parabolic);
     dtmin = std::min(dtmin, dti);
   }
@@ -583,7 +594,13 @@ void FixHypDiffDiffusion::pass_b()
       const int j = p->j;
       const double mj = mass[j];
       const Vec3 gbar(p->gbar[0], p->gbar[1], p->gbar[2]);
-      sum += flux_divergence_pair(mj, rhoi, rho[j], Fi, Vec3(F[3 * j], F[3 * j + 1], F[3 * j + 2]), gbar);
+      const Vec3 Fj(F[3 * j], F[3 * j + 1], F[3 * j + 2]);
+      if (divergence_sum) {
+        sum += flux_divergence_pair(mj, rhoi, rho[j], Fi, Fj, gbar);
+      } else {
+        const Vec3 gf(p->gf[0], p->gf[1], p->gf[2]);
+        sum += flux_divergence_pair_conjugate(mj, rhoi, rho[j], Fi, Fj, gf, Vec3(2.0 * gbar - gf));
+      }
       if (!dissipate) continue;
       const double delta = ui - u[j];
       if (delta == 0.0) continue;

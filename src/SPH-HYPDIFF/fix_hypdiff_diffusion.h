@@ -81,12 +81,15 @@ class FixHypDiffDiffusion : public Fix {
   bool recon_lesph = true;         // reconstruction gradient C_i-corrected (else plain SPH)
   bool pair_average = true;        // Eq. 8 tensor (D_i + D_j)/2, else D_i
   bool volume_j = true;            // Eq. 8 volume m_j/rho_j, else m_j/rho_i
+  bool divergence_sum = true;      // Eq. 6 (F_i + F_j).gbar (paper), else the conjugate form
+  bool diss_kernel = true;         // Eq. 11 geometry from the plain kernel gradient average
+                                   // (always dissipative), else from the pair gradient gbar
   double alpha = -1.0;             // < 0: default (1 with recon, 0.5 without, 0 parabolic)
   double beta = 1.0;
   HypDiff::SpeedRule speed_rule = HypDiff::SpeedRule::MIN;
   double gamma = 5.0 / 3.0;
   double epsilon = 0.01;
-  double courant = 0.3, courant_parabolic = 0.1;
+  double courant = 0.3, courant_parabolic = 0.4;
 
   // ---- per-atom state ----
   char *id_flux = nullptr;

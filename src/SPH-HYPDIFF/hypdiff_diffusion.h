@@ -107,6 +107,18 @@ inline double flux_divergence_pair(double mj, double rhoi, double rhoj, const Ve
   return -mj * (Fi + Fj).dot(gbar) / (rhoi * rhoj);
 }
 
+// The same term in the conjugate form of Biriukov & Price (2019), each flux with its own
+// particle's gradient:  -m_j [F_i.g_i + F_j.g_j'] / (rho_i rho_j),  g_i = C_i grad_i W(h_i),
+// g_j' = C_j grad_i W(h_j). Also antisymmetric (energy conserving), and the exact negative
+// adjoint of the Eq. 8 difference gradient, so that in the parabolic limit with D_i
+// (dtensor own) d/dt sum m u^2/2 = -sum V rho grad u.D grad u <= 0 on any particle set.
+// (F_i + F_j).gbar with gbar = (g_i + g_j')/2 is the same up to the cross terms.
+inline double flux_divergence_pair_conjugate(double mj, double rhoi, double rhoj, const Vec3 &Fi,
+                                             const Vec3 &Fj, const Vec3 &gi, const Vec3 &gj)
+{
+  return -mj * (Fi.dot(gi) + Fj.dot(gj)) / (rhoi * rhoj);
+}
+
 // The geometric factor of Eq. 11, hbar r_ij.gbar / (r^2 + eps hbar^2) (< 0 for a positive
 // definite pair gradient); it depends only on the pair geometry, so static runs store it.
 inline double dissipation_geometry(const Vec3 &rij, const Vec3 &gbar, double hbar, double eps)
@@ -123,15 +135,23 @@ inline double dissipation_pair(double mj, double rhobar, double alpha, double vb
   return (mj / rhobar) * alpha * vbar * jump * geometry;
 }
 
-// Courant-like step limits (physics.md §3, prototype-findings §6):
-//  hyperbolic: C h / max(sqrt(kappa/tau), alpha v_i)  (the explicit Eq. 11 term also limits);
+// Courant-like step limits (physics.md §3, prototype-findings §6, tools/stability):
+//  hyperbolic: the flux part is stable if the wave is resolved, dt <= C h/sqrt(kappa/tau), OR,
+//    since the semi-implicit kick is unconditionally stable in the relaxation term, if the
+//    explicit parabolic limit holds, dt <= C_par h^2/kappa (the stiff regime v tau < h, where
+//    the scheme is the parabolic one): the larger of the two. The explicit Eq. 11 dissipation
+//    always needs dt <= C h/(alpha v_i).
 //  parabolic : C_par h^2 / kappa, and C h / (alpha v_i) if the dissipation is on.
 // Infinite when nothing limits (kappa = 0 and no dissipation).
 inline double hyperbolic_dt_limit(double h, double kappa, double tau, double alpha, double vdiss,
-                                  double courant)
+                                  double courant, double courant_parabolic)
 {
-  const double v = std::max(signal_speed(kappa, tau), alpha * vdiss);
-  return v > 0.0 ? courant * h / v : std::numeric_limits<double>::infinity();
+  constexpr double INF = std::numeric_limits<double>::infinity();
+  const double v = signal_speed(kappa, tau);
+  double dt = INF;
+  if (kappa > 0.0) dt = std::max(v > 0.0 ? courant * h / v : INF, courant_parabolic * h * h / kappa);
+  if (alpha * vdiss > 0.0) dt = std::min(dt, courant * h / (alpha * vdiss));
+  return dt;
 }
 inline double parabolic_dt_limit(double h, double kappa, double alpha, double vdiss, double courant,
                                  double courant_parabolic)

@@ -289,6 +289,10 @@ TelegraphGaussianProfile::TelegraphGaussianProfile(double t, double kappa, doubl
   if (parabolic_) return;
   const double vt = std::sqrt(kappa / tau) * t;
   range_ = 8.0 * sigma0 + vt;
+  // once lambda t > 40 the fronts carry e^{-lambda t} < 4e-18 of the pulse: the profile lives
+  // within a few diffusive widths, and a grid over +-vt would be far too coarse
+  if (0.5 * t / tau > 40.0)
+    range_ = std::min(range_, 12.0 * std::sqrt(sigma0 * sigma0 + 2.0 * kappa * t));
   dx_ = 2.0 * range_ / (nodes - 1);
   g_.resize(nodes);
   const double smax = 8.0 * sigma0, s2 = sigma0 * sigma0;

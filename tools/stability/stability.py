@@ -471,12 +471,17 @@ def evaluate(r, results):
         h = fnum(c0["hmin"])
         tau_ = c["tau"]
         kmax = fnum(c0["kmax"]) if c["check_dt"] == "kappa_var" else c["check_dt"]
-        expect = 0.3 * h / max(math.sqrt(kmax / tau_), fnum(c0["vmax"]))
+        # the fix's rule (hypdiff_diffusion.h): the flux part is stable with the resolved wave
+        # (C h/v) or the explicit parabolic step (C_par h^2/kappa), the larger; the explicit
+        # dissipation needs C h/(alpha v_diss) (alpha = 1 with recon). C = 0.3, C_par = 0.4.
+        flux = max(0.3 * h / math.sqrt(kmax / tau_), 0.4 * h * h / kmax)
+        vd = fnum(c0["vmax"])
+        expect = min(flux, 0.3 * h / vd) if vd > 0 else flux
         got = out["dt"][0]
         # h_min and the largest kappa need not sit on the same particle: expected <= chosen
         ok = expect * (1 - 1e-9) <= got <= 1.5 * expect
-        checks.append((f"dt chosen {got:.3e} vs 0.3 h_min / max v = {expect:.3e} (kappa_max "
-                       f"{kmax:.3g}): within [1, 1.5]x", ok))
+        checks.append((f"dt chosen {got:.3e} vs min(max(0.3 h/v, 0.4 h^2/kappa), 0.3 h/v_diss) = "
+                       f"{expect:.3e} (kappa_max {kmax:.3g}): within [1, 1.5]x", ok))
     if c.get("amp_ref") and c0 and len(tr):
         import ref_kappa_decades
         bg, amp, tau_, kname = c["amp_ref"]
@@ -624,7 +629,8 @@ def report(order, total):
          "parabolic scheme with the same dissipation (alpha 1, same dt) to max|u - u_ref| <= 1e-5 "
          "(the O(tau/dt) lag of the semi-implicit flux; the amplitude is 1), and their L1 against "
          "the parabolic solution must be <= 1.05 x the reference's; 4, the step chosen by dtreset "
-         "must be within [1, 1.5] x 0.3 h_min / max(sqrt(kappa_max/tau), v_diss,max); 4w, the "
+         "must be within [1, 1.5] x min(max(0.3 h_min/sqrt(kappa_max/tau), 0.4 h_min^2/kappa_max), "
+         "0.3 h_min/v_diss,max) (the fix's rule); 4w, the "
          "largest |a| (u = u_bg + 0.5 sin sin a) must stay <= 2 x that of the exact 1D reduction "
          "(ref_kappa_decades.py, 1000 cells).",
          "- **dt**: the step used (fixed, the fix's limit at t = 0, or dtreset yes: the limit "
