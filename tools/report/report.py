@@ -1,0 +1,1823 @@
+#!/usr/bin/python3
+"""Error-versus-runtime report for SPH-HYPDIFF (tests.md sections 1-3 and 7).
+
+One command runs the slab, ring and pulse examples over a set of variants and resolutions,
+collects the RESULT lines, timings and dumps, and writes a Markdown report with PNG figures:
+
+    /usr/bin/python3 tools/report/report.py --mode quick            # default, ~minutes on 2 cores
+    /usr/bin/python3 tools/report/report.py --mode full             # paper-size sets
+    /usr/bin/python3 tools/report/report.py --mode smoke            # a few tiny runs (code paths)
+    /usr/bin/python3 tools/report/report.py --dry-run               # list the runs only
+
+Output: <out>/README.md (the report), PNGs, results.json, results.csv, runs/<tag>.{log,out,dump}.
+With --publish the report, PNGs, JSON and CSV are copied to report/<mode>/.
+Every number in the report comes from the runs of this invocation (or, with --reuse, from the
+logs of earlier identical runs in the same output folder).
+"""
+
+import argparse
+import concurrent.futures as cf
+import csv
+import datetime
+import hashlib
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+TESTS = ("slab", "ring", "pulse")
+VARIANTS = [("sph", "no"), ("sph", "yes"), ("lesph", "no"), ("lesph", "yes")]
+BEST = ("lesph", "yes")
+# slab resolutions of the no-reconstruction variants in quick mode (the recon variants get 8, 16, 32)
+SLAB_RES_QUICK_NO = [8, 16, 32]
+
+
+def slab_res(x):
+    """Particles per unit length of a slab Run or result (absent from the parameters at 16)."""
+    p = x.params if isinstance(x, Run) else x.get("params", {})
+    return int(p.get("res", 16))
+
+
+def vlabel(gradient, recon):
+    return "%s%s" % ("LESPH" if gradient == "lesph" else "SPH", " + recon" if recon == "yes" else "")
+
+
+# ----------------------------------------------------------------------------------------------
+# Defaults of the example inputs (parsed from the inputs, so the report states what was run)
+# ----------------------------------------------------------------------------------------------
+
+def input_defaults(test):
+    path = os.path.join(REPO, "examples", test, "in." + test)
+    d = {}
+    with open(path) as f:
+        for line in f:
+            m = re.match(r"\s*variable\s+(\S+)\s+index\s+(\S+)", line)
+            if m:
+                d[m.group(1)] = m.group(2)
+    return d
+
+
+# ----------------------------------------------------------------------------------------------
+# The run plan
+# ----------------------------------------------------------------------------------------------
+
+class Run:
+    """One LAMMPS run: test, the -var parameters, and bookkeeping."""
+
+    def __init__(self, test, params, scan=False):
+        self.test = test
+        self.params = dict(params)        # cpar may be 'auto' until the scan has run
+        self.scan = scan                  # part of the parabolic courant scan
+        self.result = None
+
+    @property
+    def ready(self):
+        return self.params.get("cpar") != "auto"
+
+    @property
+    def tag(self):
+        p = self.params
+        if self.test == "slab":
+            t = "slab_%s_%s_recon%s_n%s" % (p["orient"], p["gradient"], p["recon"], p["nngb"])
+            if "res" in p:                # only set for res != 16, so the res 16 tags stay as before
+                t += "_r%s" % p["res"]
+        elif self.test == "ring":
+            t = "ring_N%s_%s_recon%s_%s_n%s_tau%s_%s" % (p["N"], p["gradient"], p["recon"],
+                                                        p["dtensor"], p["nngb"], p["tau"], p["mode"])
+        else:
+            t = "pulse_N%s_%s_recon%s_n%s_tau%s_%s" % (p["N"], p["gradient"], p["recon"],
+                                                      p["nngb"], p["tau"], p["mode"])
+        if p.get("mode") == "parabolic":
+            t += "_cpar%s" % p["cpar"]
+        return t
+
+    def npart(self):
+        p = self.params
+        if self.test == "slab":
+            return int(p.get("nx", 8)) * slab_res(self) ** 3
+        if self.test == "ring":
+            return int(p["N"]) ** 2 * 16
+        return int(p["N"]) ** 3
+
+    def est_cost(self, cpar_guess=0.4):
+        """Rough single-core seconds, only for ordering the queue and the dry-run total."""
+        p = self.params
+        nngb = float(p.get("nngb", 64))
+        per = 1.0e-6 * (nngb / 64.0) * (2.0 if p.get("recon") == "yes" else 1.0)
+        par = p.get("mode") == "parabolic"
+        cpar = cpar_guess if p.get("cpar") in (None, "auto") else float(p["cpar"])
+        if par:
+            per *= 0.35
+        if self.test == "slab":
+            # 44 steps at res 16, steps ~ res; set-up (replicate, first neighbour build, dump) is
+            # about as expensive as the timed run here, hence the factor 2
+            steps = 44.0 * 2.0 * slab_res(self) / 16.0
+        elif self.test == "ring":
+            N = float(p["N"])
+            if par:
+                steps = 42.0 * (0.4 / cpar) * (N / 32.0) ** 2 * (64.0 / nngb) ** (2.0 / 3.0)
+            else:
+                steps = 137.0 * (N / 32.0) * math.sqrt(0.1 / float(p["tau"])) * (64.0 / nngb) ** (1.0 / 3.0)
+        else:
+            N = float(p["N"])
+            if par:
+                steps = 26.0 * (0.1 / cpar) * (N / 16.0) ** 2 * (64.0 / nngb) ** (2.0 / 3.0)
+            else:
+                steps = 65.0 * (N / 16.0) * math.sqrt(0.01 / float(p["tau"])) * (64.0 / nngb) ** (1.0 / 3.0)
+        return 0.5 + per * steps * self.npart()
+
+
+def build_plan(mode, only):
+    """The runs of a mode. Returns (runs, settings)."""
+    S = {}
+    if mode == "full":
+        S["ring_N"] = [32, 64, 128, 256]
+        S["ring_N_best_extra"] = []
+        S["ring_dtensor_N"] = [32, 64, 128]
+        S["ring_nngb_N"] = [32, 64]
+        S["ring_tau10_N"] = [32, 64, 128]
+        S["ring_par_N"] = [32, 64, 128, 256]
+        S["pulse_N"] = [16, 24, 32, 48, 64]
+        S["pulse_nngb_N"] = [16, 24, 32]
+        S["pulse_par_N"] = [16, 24, 32, 48, 64]
+        S["cpar_scan"] = [0.05, 0.1, 0.2, 0.4, 0.8, 1.6]
+        S["ring_scan_N"], S["pulse_scan_N"] = 32, 16
+        S["slab_res"] = {"no": [8, 16, 32, 64], "yes": [8, 16, 32, 64]}
+    elif mode in ("quick", "issue"):
+        S["ring_N"] = [32, 64]
+        S["ring_N_best_extra"] = [128]       # LESPH + recon only
+        S["ring_dtensor_N"] = [32, 64]
+        S["ring_nngb_N"] = [32]
+        S["ring_tau10_N"] = [32, 64]
+        S["ring_par_N"] = [32, 64, 128]
+        S["pulse_N"] = [16, 24, 32, 48]
+        S["pulse_nngb_N"] = [16, 24]
+        S["pulse_par_N"] = [16, 24, 32, 48]
+        S["cpar_scan"] = [0.05, 0.1, 0.2, 0.4, 0.8, 1.6]
+        S["ring_scan_N"], S["pulse_scan_N"] = 32, 16
+        S["slab_res"] = {"no": SLAB_RES_QUICK_NO, "yes": [8, 16, 32]}
+        if mode == "issue":
+            # quick's set plus what tests.md's ">= 3 resolutions for every variant" needs: ring
+            # N = 128 for all four variants (the parabolic baseline already has N = 128 in quick)
+            # and slab res 32 for every variant and orientation. Tags are those of quick, so
+            # --reuse with a copy of quick's output folder skips quick's runs.
+            S["ring_N"] = [32, 64, 128]
+            S["ring_N_best_extra"] = []
+            S["slab_res"] = {"no": [8, 16, 32], "yes": [8, 16, 32]}
+    elif mode == "smoke":
+        S["ring_N"] = [16]
+        S["ring_N_best_extra"] = []
+        S["ring_dtensor_N"] = []
+        S["ring_nngb_N"] = []
+        S["ring_tau10_N"] = []
+        S["ring_par_N"] = [16]
+        S["pulse_N"] = [8]
+        S["pulse_nngb_N"] = []
+        S["pulse_par_N"] = [8]
+        S["cpar_scan"] = [0.4, 1.6]
+        S["ring_scan_N"], S["pulse_scan_N"] = 16, 8
+        S["slab_res"] = {"no": [8, 16], "yes": [8, 16]}
+    else:
+        raise SystemExit("unknown mode %s" % mode)
+    S["nngb_set"] = [32, 64, 128]
+    tau_ring = float(input_defaults("ring")["tau"])
+    S["ring_tau"] = input_defaults("ring")["tau"]
+    S["ring_tau10"] = "%g" % (10.0 * tau_ring)
+    S["pulse_tau"] = input_defaults("pulse")["tau"]
+
+    runs = []
+
+    def add(test, scan=False, **kw):
+        params = {k: str(v) for k, v in kw.items()}
+        runs.append(Run(test, params, scan))
+
+    if "slab" in only:
+        # res = 16 (the input's default) is not passed, so its command line and tag are those of
+        # the earlier single-resolution report and --reuse still finds those runs
+        combos = [("par", "lesph", "no")] if mode == "smoke" else \
+            [(o, g, r) for o in ("par", "perp") for g, r in VARIANTS]
+        for orient, g, r in combos:
+            for res in S["slab_res"][r]:
+                add("slab", orient=orient, gradient=g, recon=r, nngb=64,
+                    **({} if res == 16 else {"res": res}))
+
+    if "ring" in only:
+        rt = S["ring_tau"]
+        hyp = dict(dtensor="pair", nngb=64, tau=rt, mode="hyperbolic")
+        variants = VARIANTS if mode != "smoke" else [BEST]
+        for N in S["ring_N"]:
+            for g, r in variants:
+                add("ring", N=N, gradient=g, recon=r, **hyp)
+        for N in S["ring_N_best_extra"]:
+            add("ring", N=N, gradient=BEST[0], recon=BEST[1], **hyp)
+        for N in S["ring_dtensor_N"]:
+            add("ring", N=N, gradient=BEST[0], recon=BEST[1], dtensor="own", nngb=64, tau=rt,
+                mode="hyperbolic")
+        for N in S["ring_nngb_N"]:
+            for n in S["nngb_set"]:
+                add("ring", N=N, gradient=BEST[0], recon=BEST[1], dtensor="pair", nngb=n, tau=rt,
+                    mode="hyperbolic")
+        for N in S["ring_tau10_N"]:
+            add("ring", N=N, gradient=BEST[0], recon=BEST[1], dtensor="pair", nngb=64,
+                tau=S["ring_tau10"], mode="hyperbolic")
+        for c in S["cpar_scan"]:
+            add("ring", scan=True, N=S["ring_scan_N"], gradient=BEST[0], recon=BEST[1], dtensor="pair",
+                nngb=64, tau=rt, mode="parabolic", cpar="%g" % c)
+        for N in S["ring_par_N"]:
+            add("ring", N=N, gradient=BEST[0], recon=BEST[1], dtensor="pair", nngb=64, tau=rt,
+                mode="parabolic", cpar="auto")
+
+    if "pulse" in only:
+        pt = S["pulse_tau"]
+        variants = VARIANTS if mode != "smoke" else [BEST]
+        for N in S["pulse_N"]:
+            for g, r in variants:
+                add("pulse", N=N, gradient=g, recon=r, nngb=64, tau=pt, mode="hyperbolic")
+        for N in S["pulse_nngb_N"]:
+            for n in S["nngb_set"]:
+                add("pulse", N=N, gradient=BEST[0], recon=BEST[1], nngb=n, tau=pt, mode="hyperbolic")
+        for c in S["cpar_scan"]:
+            add("pulse", scan=True, N=S["pulse_scan_N"], gradient=BEST[0], recon=BEST[1], nngb=64,
+                tau=pt, mode="parabolic", cpar="%g" % c)
+        for N in S["pulse_par_N"]:
+            add("pulse", N=N, gradient=BEST[0], recon=BEST[1], nngb=64, tau=pt, mode="parabolic",
+                cpar="auto")
+    return runs, S
+
+
+# ----------------------------------------------------------------------------------------------
+# Running and parsing
+# ----------------------------------------------------------------------------------------------
+
+RESULT_RE = re.compile(r"^RESULT (.*)$", re.M)
+LOOP_RE = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
+
+
+def parse_log(text):
+    """RESULT fields, the last Loop time line, and the first/last thermo row of the timed run."""
+    out = {}
+    m = RESULT_RE.findall(text)
+    if m:
+        for tok in m[-1].split():
+            if "=" in tok:
+                k, v = tok.split("=", 1)
+                try:
+                    if k in ("test", "tag"):
+                        out[k] = v
+                    elif k in ("particles", "steps", "nngb"):
+                        out[k] = int(v)
+                    else:
+                        out[k] = float(v)
+                except ValueError:
+                    out[k] = v
+    loops = LOOP_RE.findall(text)
+    if loops:
+        t, procs, steps, atoms = loops[-1]
+        out["loop_time"] = float(t)
+        out["procs"] = int(procs)
+        out["loop_steps"] = int(steps)
+    # thermo block of the timed run: header line starting with Step, rows until Loop time
+    blocks = re.findall(r"^\s*Step\s+Time\s+f_diff\[1\].*?\n(.*?)^Loop time", text, re.M | re.S)
+    if blocks:
+        rows = [l.split() for l in blocks[-1].strip().splitlines() if l.strip()]
+        rows = [r for r in rows if len(r) >= 4 and re.match(r"^-?\d", r[0])]
+        if rows:
+            try:
+                e0, e1 = float(rows[0][3]), float(rows[-1][3])
+                out["energy0"] = e0
+                out["dE_rel"] = (e1 - e0) / e0 if e0 != 0 else float("nan")
+            except ValueError:
+                pass
+    if finite(out.get("drift")):
+        out["dE_rel"] = out["drift"]
+    err = re.findall(r"^ERROR.*$", text, re.M)
+    if err:
+        out["error"] = err[-1][:300]
+    return out
+
+
+def command(run, lmp, rundir):
+    cmd = [lmp, "-in", "in." + run.test, "-echo", "none", "-screen", "none",
+           "-log", os.path.join(rundir, run.tag + ".log")]
+    for k, v in run.params.items():
+        cmd += ["-var", k, v]
+    cmd += ["-var", "out", rundir, "-var", "tag", run.tag]
+    return cmd
+
+
+def execute(run, lmp, rundir, timeout, reuse):
+    """Run one LAMMPS process; return the result dict (never raises)."""
+    cmd = command(run, lmp, rundir)
+    logf = os.path.join(rundir, run.tag + ".log")
+    outf = os.path.join(rundir, run.tag + ".out")
+    cmdf = os.path.join(rundir, run.tag + ".cmd")
+    res = {"test": run.test, "tag": run.tag, "params": run.params, "scan": run.scan,
+           "cmd": " ".join(cmd), "cwd": os.path.join("examples", run.test)}
+    if reuse and os.path.exists(logf) and os.path.exists(cmdf):
+        with open(cmdf) as f:
+            prev = json.load(f)
+        # compare with the run folder taken out, so a copied output folder (e.g. quick's report/out
+        # copied to report/out_issue) is reused
+        same = same_cmd(prev, res["cmd"], rundir)
+        if reuse == "strict":
+            same = same and prev.get("lmp_id") == binary_id(lmp) and \
+                prev.get("input_id") == input_id(run.test)
+        if same:
+            with open(logf, errors="replace") as f:
+                parsed = parse_log(f.read())
+            if "L1" in parsed:
+                res.update(parsed)
+                res["status"] = "ok"
+                res["wall"] = prev.get("wall", float("nan"))
+                res["reused"] = True
+                res["lmp_id"] = prev.get("lmp_id", "not recorded")
+                res["start"] = prev.get("start", "not recorded")
+                dump = os.path.join(rundir, run.tag + ".dump")
+                res["dump"] = dump if os.path.exists(dump) else None
+                return res
+    for f in (logf, outf, os.path.join(rundir, run.tag + ".dump")):
+        if os.path.exists(f):
+            os.remove(f)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    res["lmp_id"] = binary_id(lmp)
+    res["start"] = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M:%S")
+    t0 = time.monotonic()
+    rc = None
+    try:
+        with open(outf, "w") as fo:
+            proc = subprocess.Popen(cmd, cwd=os.path.join(REPO, "examples", run.test), stdout=fo,
+                                    stderr=subprocess.STDOUT, env=env)
+            try:
+                rc = proc.wait(timeout=timeout if timeout and timeout > 0 else None)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+                rc = "timeout"
+    except OSError as e:
+        rc = "cannot start: %s" % e
+    wall = time.monotonic() - t0
+    res["wall"] = wall
+    res["rc"] = rc
+    text = ""
+    for f in (logf, outf):
+        if os.path.exists(f):
+            with open(f, errors="replace") as fh:
+                text += fh.read() + "\n"
+    parsed = parse_log(text)
+    res.update(parsed)
+    if rc == 0 and "L1" in parsed:
+        res["status"] = "ok"
+    else:
+        why = []
+        if rc != 0:
+            why.append("exit %s" % rc)
+        if "L1" not in parsed:
+            why.append("no RESULT line")
+        if "error" in parsed:
+            why.append(parsed["error"])
+        res["status"] = "FAILED"
+        res["why"] = "; ".join(why)
+    dump = os.path.join(rundir, run.tag + ".dump")
+    res["dump"] = dump if os.path.exists(dump) else None
+    with open(cmdf, "w") as f:
+        json.dump({"cmd": res["cmd"], "rundir": rundir, "wall": wall, "lmp_id": res["lmp_id"],
+                   "start": res["start"], "input_id": input_id(run.test)}, f)
+    return res
+
+
+def same_cmd(prev, cmd, rundir):
+    """Whether a recorded command line equals cmd up to the run folder (<out>/runs) it wrote to.
+    Older .cmd files do not record the folder: it is the value of `-var out`."""
+    old = prev.get("cmd")
+    if not old:
+        return False
+    odir = prev.get("rundir")
+    if not odir:
+        tok = old.split()
+        odir = next((tok[k + 2] for k in range(len(tok) - 2) if tok[k] == "-var" and tok[k + 1] == "out"),
+                    None)
+    if odir:
+        old = old.replace(odir, "<rundir>")
+    return old == cmd.replace(rundir, "<rundir>")
+
+
+def git_commit():
+    try:
+        c = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
+                           capture_output=True, text=True).stdout.strip() or "unknown"
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               cwd=REPO, capture_output=True, text=True).stdout.strip()
+        return c + (" (with uncommitted changes to tracked files)" if dirty else "")
+    except OSError:
+        return "unknown"
+
+
+def input_id(test):
+    """sha256 prefix of the example input a run reads (its glass files are committed data)."""
+    try:
+        with open(os.path.join(REPO, "examples", test, "in." + test), "rb") as f:
+            return hashlib.sha256(f.read()).hexdigest()[:12]
+    except OSError:
+        return "unreadable"
+
+
+def binary_id(path):
+    """sha256 prefix and modification time of the LAMMPS binary a run starts with."""
+    try:
+        h = hashlib.sha256()
+        with open(path, "rb") as f:
+            for chunk in iter(lambda: f.read(1 << 20), b""):
+                h.update(chunk)
+        mt = datetime.datetime.fromtimestamp(os.path.getmtime(path)).strftime("%Y-%m-%d %H:%M:%S")
+        return "%s (%s)" % (h.hexdigest()[:12], mt)
+    except OSError:
+        return "unreadable"
+
+
+def choose_cpar(results, test):
+    """Largest courant_parabolic of the scan that is stable. Returns (cpar, table rows, rule)."""
+    scan = sorted([r for r in results if r["test"] == test and r["scan"]],
+                  key=lambda r: float(r["params"]["cpar"]))
+    ok = [r for r in scan if r["status"] == "ok" and finite(r.get("L1"))]
+    lo, hi = (10.0, 12.0) if test == "ring" else (1.0, 2.0)
+    rows = []
+    ref = ok[0] if ok else None
+    for r in scan:
+        c = float(r["params"]["cpar"])
+        row = {"cpar": c, "run": r}
+        if r["status"] != "ok" or not finite(r.get("L1")):
+            row["stable"] = False
+            row["bounded"] = False
+        else:
+            row["bounded"] = r["umin"] >= lo - 1e-3 and r["umax"] <= hi
+            over_ref = max(lo - ref["umin"], 0.0) + max(ref["umax"] - hi, 0.0)
+            over = max(lo - r["umin"], 0.0) + max(r["umax"] - hi, 0.0)
+            row["stable"] = (r["L1"] <= 1.1 * ref["L1"]) and (over <= 2.0 * over_ref + 1e-3)
+        rows.append(row)
+    # the stable set must be contiguous from the smallest value: stop at the first unstable one
+    chosen = None
+    for row in rows:
+        if not row["stable"]:
+            break
+        chosen = row["cpar"]
+    rule = ("a run counts as *unstable* if it failed, its L1 is not finite or exceeds 1.1x the L1 "
+            "of the smallest courant_parabolic in the scan, or its excursion outside the initial "
+            "range [%g, %g] exceeds twice that of the smallest-courant run (+1e-3); *bounded* means "
+            "umin >= %g - 1e-3 and umax <= %g. The largest courant_parabolic below the first "
+            "unstable one is used." % (lo, hi, lo, hi))
+    return chosen, rows, rule
+
+
+def finite(x):
+    return isinstance(x, (int, float)) and math.isfinite(x)
+
+
+def mem_total():
+    try:
+        with open("/proc/meminfo") as f:
+            for l in f:
+                if l.startswith("MemTotal:"):
+                    return float(l.split()[1]) * 1024.0
+    except OSError:
+        pass
+    return float("inf")
+
+
+def est_mem(run):
+    """Bytes one run needs, from the logs here: about 8 kB per particle at 64 neighbours."""
+    return 8.0e3 * run.npart() * max(1.0, float(run.params.get("nngb", 64)) / 64.0) + 2.0e8
+
+
+def run_all(runs, args, rundir):
+    """Schedule the runs on args.jobs workers, longest first; parabolic runs wait for the scan."""
+    results = {}
+    pending = list(runs)
+    running = {}
+    cpar = {}
+    ex = cf.ThreadPoolExecutor(max_workers=args.jobs)
+    count = 0
+    t_start = time.monotonic()
+    by_tag = {}
+    mem_budget = 0.8 * mem_total()
+
+    def resolve():
+        for test in TESTS:
+            if test in cpar:
+                continue
+            scan = [r for r in runs if r.test == test and r.scan]
+            waiting = [r for r in pending if r.test == test and not r.ready]
+            if not waiting:
+                continue
+            if all(r.tag in results for r in scan):
+                c, _, _ = choose_cpar([results[r.tag] for r in scan], test)
+                cpar[test] = c
+                for r in waiting:
+                    if c is None:
+                        r.params["cpar"] = "none"
+                    else:
+                        r.params["cpar"] = "%g" % c
+                print("  [%s] courant_parabolic from the scan: %s" % (test, c), flush=True)
+
+    while pending or running:
+        resolve()
+        # drop runs whose cpar could not be chosen, and duplicates of finished/running runs
+        for r in list(pending):
+            if r.params.get("cpar") == "none":
+                pending.remove(r)
+                results.setdefault(r.tag, {"test": r.test, "tag": r.tag, "params": r.params,
+                                           "scan": r.scan, "status": "FAILED",
+                                           "why": "no stable courant_parabolic in the scan"})
+            elif r.ready and (r.tag in results or r.tag in running.values()):
+                pending.remove(r)
+        ready = [r for r in pending if r.ready]
+        ready.sort(key=lambda r: (not r.scan, -r.est_cost()))
+        while ready and len(running) < args.jobs:
+            # memory: about 8 kB per particle per process (neighbour pages); start a run only if
+            # it fits next to the running ones (a lone run always starts)
+            used = sum(est_mem(by_tag[t]) for t in running.values())
+            fits = [r for r in ready if not running or used + est_mem(r) <= mem_budget]
+            if not fits:
+                break
+            r = fits[0]
+            ready.remove(r)
+            if r.tag in running.values():
+                pending.remove(r)
+                continue
+            pending.remove(r)
+            fut = ex.submit(execute, r, args.lmp, rundir, args.timeout, args.reuse)
+            running[fut] = r.tag
+            by_tag[r.tag] = r
+        if not running:
+            if pending:   # nothing can become ready
+                for r in pending:
+                    results[r.tag] = {"test": r.test, "tag": r.tag, "params": r.params,
+                                      "scan": r.scan, "status": "FAILED", "why": "not scheduled"}
+                pending = []
+            break
+        done, _ = cf.wait(list(running), return_when=cf.FIRST_COMPLETED)
+        for fut in done:
+            tag = running.pop(fut)
+            try:
+                res = fut.result()
+            except Exception as e:       # the runner itself never should, but never crash
+                res = {"tag": tag, "status": "FAILED", "why": "runner: %r" % e}
+            results[tag] = res
+            count += 1
+            print("  [%3d] %-62s %-6s L1=%-12s wall=%6.1fs  (t=%5.0fs)%s" % (
+                count, tag, res["status"], "%.4e" % res["L1"] if finite(res.get("L1")) else "-",
+                res.get("wall", float("nan")), time.monotonic() - t_start,
+                " reused" if res.get("reused") else (" " + res.get("why", ""))
+                if res["status"] != "ok" else ""), flush=True)
+    ex.shutdown()
+    return list(results.values()), cpar
+
+
+# ----------------------------------------------------------------------------------------------
+# Dumps and small numerics
+# ----------------------------------------------------------------------------------------------
+
+_dump_cache = {}
+
+
+def read_dump(path):
+    """Columns id x y z d_u c_err as a dict of numpy arrays (None if missing)."""
+    import numpy as np
+    if not path or not os.path.exists(path):
+        return None
+    if path in _dump_cache:
+        return _dump_cache[path]
+    with open(path) as f:
+        lines = f.readlines()
+    i = next(k for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
+    cols = lines[i].split()[2:]
+    data = np.array(" ".join(lines[i + 1:]).split(), dtype=float).reshape(-1, len(cols))
+    d = {c: data[:, k] for k, c in enumerate(cols)}
+    _dump_cache.clear()            # keep one dump in memory at a time
+    _dump_cache[path] = d
+    return d
+
+
+def binned(x, y, edges):
+    import numpy as np
+    idx = np.digitize(x, edges) - 1
+    n = len(edges) - 1
+    ok = (idx >= 0) & (idx < n)
+    s = np.bincount(idx[ok], weights=y[ok], minlength=n)
+    c = np.bincount(idx[ok], minlength=n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        m = s / c
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    return centres[c > 0], m[c > 0]
+
+
+def fit_slope(Ns, L1s):
+    """p of L1 ~ N^-p by least squares in log-log; None for < 2 points."""
+    pts = [(n, l) for n, l in zip(Ns, L1s) if finite(l) and l > 0]
+    if len(pts) < 2:
+        return None
+    lx = [math.log(n) for n, _ in pts]
+    ly = [math.log(l) for _, l in pts]
+    mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+    sxx = sum((a - mx) ** 2 for a in lx)
+    if sxx == 0:
+        return None
+    sxy = sum((a - mx) * (b - my) for a, b in zip(lx, ly))
+    return -sxy / sxx
+
+
+def interp_loglog(xs, ys, x0):
+    """log-log linear interpolation of y(x) at x0 from points sorted by x; extrapolates with the
+    two nearest points. Returns (y0, how)."""
+    pts = sorted([(x, y) for x, y in zip(xs, ys) if finite(x) and finite(y) and x > 0 and y > 0])
+    if len(pts) < 2:
+        return None, "fewer than two points"
+    lx = [math.log(x) for x, _ in pts]
+    ly = [math.log(y) for _, y in pts]
+    l0 = math.log(x0)
+    if l0 < lx[0]:
+        i, how = 0, "extrapolated below the parabolic range"
+    elif l0 > lx[-1]:
+        i, how = len(pts) - 2, "extrapolated above the parabolic range"
+    else:
+        i = max(k for k in range(len(pts) - 1) if lx[k] <= l0)
+        how = "interpolated"
+    if lx[i + 1] == lx[i]:
+        return None, "degenerate"
+    y = ly[i] + (ly[i + 1] - ly[i]) * (l0 - lx[i]) / (lx[i + 1] - lx[i])
+    return math.exp(y), how
+
+
+# ----------------------------------------------------------------------------------------------
+# Report
+# ----------------------------------------------------------------------------------------------
+
+def legend(ax, **kw):
+    """Legend if there is anything labelled; blank out an empty axis."""
+    h, _ = ax.get_legend_handles_labels()
+    if h:
+        ax.legend(**kw)
+    elif not ax.lines and not ax.collections and not ax.patches:
+        ax.axis("off")
+
+
+def fmt(x, f="%.3e"):
+    if isinstance(x, str):
+        return x
+    if x is None:
+        return "-"
+    if isinstance(x, float) and not math.isfinite(x):
+        return "nan"
+    return f % x
+
+
+class Report:
+    def __init__(self, results, settings, args, outdir):
+        self.R = results
+        self.S = settings
+        self.args = args
+        self.out = outdir
+        self.md = []
+        self.figs = []
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        self.plt = plt
+
+    # selection helpers ------------------------------------------------------------------------
+    def sel(self, test, scan=None, **kw):
+        out = []
+        for r in self.R:
+            if r.get("test") != test:
+                continue
+            if scan is not None and bool(r.get("scan")) != scan:
+                continue
+            p = r.get("params", {})
+            if all(str(p.get(k)) == str(v) for k, v in kw.items()):
+                out.append(r)
+        return out
+
+    def par_runs(self, test):
+        """The parabolic baseline: LESPH + recon parabolic runs at the chosen courant_parabolic
+        (scan runs included where they coincide), one per N."""
+        c = self.S.get("cpar_chosen", {}).get(test)
+        byN = {}
+        for r in self.sel(test, mode="parabolic", gradient=BEST[0], recon=BEST[1], nngb=64):
+            cp = r["params"].get("cpar")
+            if (c is None and cp == "none") or (c is not None and cp not in ("none", "auto")
+                                                 and float(cp) == c):
+                N = int(r["params"]["N"])
+                if N not in byN or byN[N].get("scan"):
+                    byN[N] = r
+        return [byN[N] for N in sorted(byN)]
+
+    def one(self, test, **kw):
+        rs = self.sel(test, **kw)
+        return rs[0] if rs else None
+
+    @staticmethod
+    def ok(r):
+        return r is not None and r.get("status") == "ok"
+
+    def w(self, s=""):
+        self.md.append(s)
+
+    def savefig(self, fig, name):
+        path = os.path.join(self.out, name)
+        fig.savefig(path, dpi=110, bbox_inches="tight")
+        self.plt.close(fig)
+        self.figs.append(name)
+        return name
+
+    # tables -------------------------------------------------------------------------------------
+    COLS = [("particles", "particles", "%d"), ("nngb", "ngb", "%d"), ("steps", "steps", "%d"),
+            ("loop_time", "wall (s)", "%.2f"), ("us_pps", "us/(particle step)", "%.3f"),
+            ("L1", "L1", "%.3e"), ("L2", "L2", "%.3e"), ("Linf", "Linf", "%.3e"),
+            ("umin", "umin", "%.5f"), ("umax", "umax", "%.5f")]
+
+    def row_vals(self, r, extra=()):
+        if not self.ok(r):
+            why = (r or {}).get("why", "not run")
+            return ["FAILED (%s)" % why.replace("|", "/")[:80]] + [""] * (len(self.COLS) + len(extra) - 1)
+        vals = []
+        for key, _, f in list(self.COLS) + list(extra):
+            if key == "us_pps":
+                v = 1e6 * r["loop_time"] / (r["particles"] * r["steps"]) if r.get("steps") else None
+            else:
+                v = r.get(key)
+            vals.append(fmt(v, f) if not (f == "%d" and finite(v)) else "%d" % v)
+        return vals
+
+    def table(self, lead_names, rows, extra=()):
+        """rows: list of (lead values list, result)."""
+        names = list(lead_names) + [c[1] for c in self.COLS] + [c[1] for c in extra]
+        self.w("| " + " | ".join(names) + " |")
+        self.w("|" + "---|" * len(names))
+        for lead, r in rows:
+            self.w("| " + " | ".join(list(lead) + self.row_vals(r, extra)) + " |")
+        self.w()
+
+    # header ---------------------------------------------------------------------------------------
+    def header(self, total_wall, t_begin, origin=None, t_runs=None):
+        cpu = "unknown"
+        try:
+            with open("/proc/cpuinfo") as f:
+                for l in f:
+                    if l.startswith("model name"):
+                        cpu = l.split(":", 1)[1].strip()
+                        break
+        except OSError:
+            pass
+        commit = self.args.commit          # taken when the invocation started
+        now = git_commit()
+        if now != commit:
+            commit += "; at the end: %s" % now
+        n_ok = sum(1 for r in self.R if r.get("status") == "ok")
+        n_reused = sum(1 for r in self.R if r.get("reused"))
+        mixed = origin is not None and 0 < n_reused < len(self.R)
+        now_s = t_begin.strftime("%Y-%m-%d %H:%M:%S %Z").strip()
+        n_fail = len(self.R) - n_ok
+        cpu_sum = sum(r.get("wall", 0.0) or 0.0 for r in self.R if finite(r.get("wall")))
+        self.w("# SPH-HYPDIFF error-versus-runtime report (%s mode)" % self.args.mode)
+        self.w()
+        self.w("Generated by `/usr/bin/python3 tools/report/report.py --mode %s`; every number and "
+               "figure below comes from the runs of that invocation (tests.md §1-3, §7)." % self.args.mode)
+        self.w()
+        self.w("| item | value |")
+        self.w("|---|---|")
+        self.w("| machine | %d logical CPUs (`nproc`), %s |" % (os.cpu_count() or 0, cpu))
+        if mixed:
+            self.w("| date | this invocation: %s; the %d reused runs: %s |" % (now_s, n_reused, origin["date"]))
+            self.w("| git commit | this invocation: %s; the reused runs: %s |" % (commit, origin["commit"]))
+        elif origin:
+            self.w("| date | runs: %s; this report: %s |" % (origin["date"], now_s))
+            self.w("| git commit | runs: %s; this report: %s |" % (origin["commit"], commit))
+        else:
+            self.w("| date | %s |" % t_begin.strftime("%Y-%m-%d %H:%M:%S %Z").strip())
+            self.w("| git commit | %s |" % commit)
+        self.w("| mode | %s (tests: %s%s) |" % (self.args.mode, ", ".join(self.args.only),
+                                              "; N capped at %d" % self.args.max_N if self.args.max_N else ""))
+        self.w("| concurrent runs | %d (one serial LAMMPS process each, OMP_NUM_THREADS=1) |" % self.args.jobs)
+        self.w("| runs | %d ok, %d failed |" % (n_ok, n_fail))
+        ids = sorted({r.get("lmp_id", "not recorded") for r in self.R if r.get("status") == "ok"})
+        self.w("| LAMMPS binary (sha256 prefix, mtime) | %s |" % "; ".join(ids))
+        if mixed:
+            new_sum = sum(r.get("wall", 0.0) or 0.0 for r in self.R
+                          if finite(r.get("wall")) and not r.get("reused"))
+            self.w("| total wall time | %.1f s for this invocation (run phase %s s: %d runs made, %d reused "
+                   "with `--reuse`/`--reuse-any`); the reused runs come from a `--mode %s` invocation of "
+                   "%.1f s (run phase %.1f s)%s |"
+                   % (total_wall, fmt(t_runs, "%.1f"), len(self.R) - n_reused, n_reused, origin["mode"],
+                      origin["total_wall"], origin["run_wall"], self.origin_note(origin)))
+            self.w("| sum of the runs' process wall times | %.1f s (runs made by this invocation: %.1f s) |"
+                   % (cpu_sum, new_sum))
+        elif origin:
+            self.w("| total wall time | %.1f s for the invocation that made the runs (`--mode %s`, run phase "
+                   "%.1f s%s); this report reused them (`--reuse`/`--reuse-any`, %.1f s) |"
+                   % (origin["total_wall"], origin["mode"], origin["run_wall"], self.origin_note(origin),
+                      total_wall))
+            self.w("| sum of the runs' process wall times | %.1f s |" % cpu_sum)
+        else:
+            self.w("| total wall time | %.1f s (sum of the runs' process wall times: %.1f s) |" % (total_wall, cpu_sum))
+        self.w()
+        if len(ids) > 1:
+            self.w("**Warning: the runs used %d different LAMMPS binaries (the binary was rebuilt while "
+                   "the report ran); results.json records `lmp_id` and `start` per run. Timings of runs "
+                   "made with different binaries are not comparable; rerun the report.**" % len(ids))
+            self.w()
+        self.w("Wall time in the tables is LAMMPS' `Loop time` of the timed run (the diffusion steps "
+               "only; set-up, glass replication and the dump are excluded; the whole-process wall time "
+               "is in results.json/csv as `wall`). With %d runs at a time on a shared machine the "
+               "timings include contention for cores and memory bandwidth. L1, L2, Linf are plain "
+               "particle averages of |u - exact| (compute hypdiff/error). `us/(particle step)` = "
+               "wall / (particles x steps) in microseconds." % self.args.jobs)
+        self.w()
+
+    @staticmethod
+    def origin_note(origin):
+        """Where the invocation recorded in timing.json itself reused runs of an earlier one."""
+        if origin.get("n_reused"):
+            prev = origin.get("reused_from") or {}
+            return "; it reused %d runs of an earlier %s invocation" % (
+                origin["n_reused"], "`--mode %s`" % prev["mode"] if prev.get("mode") else "")
+        return ""
+
+    # slab -----------------------------------------------------------------------------------------
+    def slab_one(self, orient, g, rc, res=16):
+        """The slab run of one orientation, variant and resolution (None if not in the plan)."""
+        for r in self.sel("slab", orient=orient, gradient=g, recon=rc):
+            if slab_res(r) == int(res):
+                return r
+        return None
+
+    def slab(self):
+        d = input_defaults("slab")
+        rs = self.sel("slab")
+        if not rs:
+            return
+        import numpy as np
+        plt = self.plt
+        res_all = sorted({slab_res(r) for r in rs})
+        res0 = int(d.get("res", 16))          # tests.md's spacing 1/16: bar chart and profiles
+        nx = float(d.get("nx", 8))
+        self.w("## 1. Diffusing slab")
+        self.w()
+        self.w("Step u = 2 | 1 at x = 0 on a static glass of spacing 1/res (`res` particles per unit length: "
+               "the 16^3 glass tile scaled and replicated where res is a multiple of 16, else the 8^3 tile), "
+               "1 x 1 in y and z, x in [%g, %g], periodic (%g res^3 particles); res = %s here (tests.md: "
+               "spacing 1/16, the input's default res = %s). kappa = %s, tau = %s, t_end = %s, courant %s "
+               "(steps ~ res), %s neighbours. `par`: B along x (telegraph step solution), `perp`: B along y "
+               "(exact: u unchanged). Errors over |x| < 2.5. Overshoot = umax - 2, undershoot = 1 - umin (the "
+               "initial range is [1, 2], so both are 0 for a monotone scheme). TV(u)/TV(exact) = total "
+               "variation of the x-binned profile (bins of half the particle spacing, 1/(2 res), |x| < 2.5) "
+               "over that of the exact solution binned the same way: 1 for a profile without spurious "
+               "wiggles, > 1 with oscillations. dE/E: relative change of the total mass-weighted u over the "
+               "run (the input's `drift` if it prints one, else from the thermo rows, 10 digits)."
+               % (-nx / 2, nx / 2, nx, ", ".join(map(str, res_all)), res0, d.get("kappa"), d.get("tau"),
+                  d.get("tend"), d.get("courant"), d.get("nngb")))
+        self.w()
+        rows = []
+        for orient in ("par", "perp"):
+            for g, rc in VARIANTS:
+                for res in res_all:
+                    r = self.slab_one(orient, g, rc, res)
+                    if r is None:
+                        continue
+                    if self.ok(r):
+                        r["overshoot"] = max(r["umax"] - 2.0, 0.0)
+                        r["undershoot"] = max(1.0 - r["umin"], 0.0)
+                        dd = read_dump(r.get("dump"))
+                        if dd is not None:
+                            r["tv_ratio"] = self.slab_tv(dd, res)
+                    rows.append(([orient, vlabel(g, rc), str(res)], r))
+        self.table(["B", "variant", "res"], rows, extra=[("tv_ratio", "TV(u)/TV(exact)", "%.4f"),
+                                                         ("overshoot", "overshoot", "%.2e"),
+                                                         ("undershoot", "undershoot", "%.2e"),
+                                                         ("dE_rel", "dE/E", "%.1e")])
+
+        def L1(o, g, rc, res=res0):
+            r = self.slab_one(o, g, rc, res)
+            return r["L1"] if self.ok(r) else None
+
+        # L1 against resolution, with slopes
+        slopes = {}
+        if len(res_all) > 1:
+            self.w("L1 against resolution (L1 ~ res^-p; p by least squares in log-log over all res of a "
+                   "variant, and between its two largest res):")
+            self.w()
+            self.w("| B | variant | " + " | ".join("L1, res = %d" % k for k in res_all)
+                   + " | points | p (least squares) | p between the last two res |")
+            self.w("|" + "---|" * (len(res_all) + 5))
+            for o in ("par", "perp"):
+                for g, rc in VARIANTS:
+                    pts = [(k, L1(o, g, rc, k)) for k in res_all]
+                    if all(self.slab_one(o, g, rc, k) is None for k in res_all):
+                        continue
+                    pts_ok = [(k, v) for k, v in pts if finite(v) and v > 0]
+                    p = fit_slope([k for k, _ in pts_ok], [v for _, v in pts_ok])
+                    p2 = fit_slope([k for k, _ in pts_ok[-2:]], [v for _, v in pts_ok[-2:]])
+                    slopes[(o, g, rc)] = (p, [k for k, _ in pts_ok])
+                    cells = []
+                    for k, v in pts:
+                        r = self.slab_one(o, g, rc, k)
+                        cells.append("-" if r is None else fmt(v, "%.3e") if self.ok(r) else "FAILED")
+                    self.w("| %s | %s | %s | %d | %s | %s |" % (o, vlabel(g, rc), " | ".join(cells),
+                                                              len(pts_ok), fmt(p, "%.2f"), fmt(p2, "%.2f")))
+            self.w()
+        # findings
+        facts = []
+        for o in ("par", "perp"):
+            vals = {(g, rc): L1(o, g, rc) for g, rc in VARIANTS}
+            vals = {k: v for k, v in vals.items() if finite(v)}
+            if vals:
+                k = min(vals, key=vals.get)
+                facts.append("- `%s`, res = %d: smallest L1 is %s (%.3e)%s." % (
+                    o, res0, vlabel(*k), vals[k], "" if o == "par" else
+                    " (tests.md expects LESPH + recon to leak least across the field)"))
+            # the largest resolution other than res0 at which all four variants ran
+            full = [k for k in res_all if k != res0 and all(finite(L1(o, g, rc, k)) for g, rc in VARIANTS)]
+            if full:
+                kk = full[-1]
+                v2 = {(g, rc): L1(o, g, rc, kk) for g, rc in VARIANTS}
+                k = min(v2, key=v2.get)
+                facts.append("- `%s`, res = %d (largest res with all four variants): smallest L1 is %s "
+                             "(%.3e)." % (o, kk, vlabel(*k), v2[k]))
+            sl = [(vlabel(g, rc), slopes[(o, g, rc)]) for g, rc in VARIANTS
+                  if (o, g, rc) in slopes and slopes[(o, g, rc)][0] is not None]
+            if sl:
+                facts.append("- `%s`: fitted p = %s." % (o, "; ".join(
+                    "%s %.2f (res %s)" % (lab, p, ", ".join(map(str, ks))) for lab, (p, ks) in sl)))
+        for g in ("sph", "lesph"):
+            a = self.slab_one("par", g, "no", res0)
+            b = self.slab_one("par", g, "yes", res0)
+            if self.ok(a) and self.ok(b):
+                facts.append("- `par`, %s, res = %d: reconstruction changes TV(u)/TV(exact) from %s to %s, the "
+                             "overshoot+undershoot from %.2e to %.2e and L1 from %.3e to %.3e (tests.md: "
+                             "reconstruction should remove oscillations at the front without adding "
+                             "diffusion)." % (vlabel(g, "no"), res0, fmt(a.get("tv_ratio"), "%.4f"),
+                                              fmt(b.get("tv_ratio"), "%.4f"), a["overshoot"] + a["undershoot"],
+                                              b["overshoot"] + b["undershoot"], a["L1"], b["L1"]))
+        if facts:
+            self.w("Observations (computed from the tables):")
+            self.w()
+            self.md.extend(facts)
+            self.w()
+        # L1 bar chart at res0
+        if any(finite(L1(o, g, rc)) for o in ("par", "perp") for g, rc in VARIANTS):
+            fig, ax = plt.subplots(figsize=(6.5, 3.2), constrained_layout=True)
+            labels = [vlabel(g, rc) for g, rc in VARIANTS]
+            xs = np.arange(len(VARIANTS))
+            for k, o in enumerate(("par", "perp")):
+                v = [L1(o, g, rc) or np.nan for g, rc in VARIANTS]
+                ax.bar(xs + (k - 0.5) * 0.38, v, 0.38, label="B %s" % o)
+            ax.set_xticks(xs)
+            ax.set_xticklabels(labels)
+            ax.set_yscale("log")
+            ax.set_ylabel("L1")
+            ax.set_title("slab: L1 at t_end, res = %d" % res0)
+            legend(ax)
+            self.w("![slab L1](%s)" % self.savefig(fig, "slab_L1.png"))
+            self.w()
+        # L1 against resolution
+        if len(res_all) > 1 and slopes:
+            fig, axs = plt.subplots(1, 2, figsize=(12, 4.3), constrained_layout=True)
+            drawn = False
+            for o, ax in (("par", axs[0]), ("perp", axs[1])):
+                for (g, rc), st in zip(VARIANTS, ("o--", "o-", "s--", "s-")):
+                    pts = [(k, L1(o, g, rc, k)) for k in res_all]
+                    pts = [(k, v) for k, v in pts if finite(v) and v > 0]
+                    if not pts:
+                        continue
+                    drawn = True
+                    p = slopes.get((o, g, rc), (None,))[0]
+                    ax.loglog([k for k, _ in pts], [v for _, v in pts], st,
+                              label="%s%s" % (vlabel(g, rc), "" if p is None else " (p=%.2f)" % p))
+                ax.set_xscale("log", base=2)
+                ax.set_xticks(res_all)
+                ax.set_xticklabels([str(k) for k in res_all])
+                ax.set_xlabel("res (particles per unit length)")
+                ax.set_ylabel("L1 (|x| < 2.5)")
+                ax.set_title("slab, B %s: L1 vs resolution" % o)
+                ax.grid(True, which="both", alpha=0.3)
+                legend(ax, fontsize=8)
+            if drawn:
+                self.w("![slab convergence](%s)" % self.savefig(fig, "slab_convergence.png"))
+                self.w()
+            else:
+                plt.close(fig)
+        # profiles at res0
+        fig, axs = plt.subplots(1, 3, figsize=(15, 4), constrained_layout=True)
+        edges = np.arange(-nx / 2, nx / 2 + 1e-9, 1.0 / (2 * res0))
+        have = False
+        for o, ax, xr in (("par", axs[0], (-2.5, 2.5)), ("par", axs[1], (0.3, 1.5)),
+                          ("perp", axs[2], (-0.5, 0.5))):
+            exact_done = False
+            for g, rc in VARIANTS:
+                r = self.slab_one(o, g, rc, res0)
+                dd = read_dump(r.get("dump")) if self.ok(r) else None
+                if dd is None:
+                    continue
+                have = True
+                c, m = binned(dd["x"], dd["d_u"], edges)
+                ax.plot(c, m, ".-", ms=3, lw=0.8, label=vlabel(g, rc))
+                if not exact_done:
+                    mm = np.abs(dd["x"]) < 2.5
+                    order = np.argsort(dd["x"][mm])
+                    ax.plot(dd["x"][mm][order], dd["c_err"][mm][order], "k-", lw=1.2, label="exact")
+                    exact_done = True
+            ax.set_xlim(*xr)
+            ax.set_ylim(0.9, 2.1)
+            ax.set_xlabel("x")
+            ax.set_ylabel("u (mean in x bins of 1/%d)" % (2 * res0))
+            ax.set_title("B %s, res = %d%s" % (o, res0, " (zoom at the front)" if xr == (0.3, 1.5) else ""))
+            legend(ax, fontsize=7)
+        if have:
+            self.w("![slab profiles](%s)" % self.savefig(fig, "slab_profiles.png"))
+            self.w()
+        else:
+            plt.close(fig)
+
+    @staticmethod
+    def slab_tv(d, res=16):
+        import numpy as np
+        m = np.abs(d["x"]) < 2.5
+        edges = np.arange(-2.5, 2.5 + 1e-9, 1.0 / (2.0 * res))
+        _, u = binned(d["x"][m], d["d_u"][m], edges)
+        _, e = binned(d["x"][m], d["c_err"][m], edges)
+        te = float(np.sum(np.abs(np.diff(e))))
+        return float(np.sum(np.abs(np.diff(u)))) / te if te > 0 else float("nan")
+
+    # ring / pulse shared pieces -----------------------------------------------------------------
+    def conv_table(self, test, groups):
+        """groups: list of (label, list of results over N). Slopes table."""
+        self.w("| variant | N values | points | p (L1 ~ N^-p, least squares) | p between the last two N |")
+        self.w("|---|---|---|---|---|")
+        slopes = {}
+        for label, rs in groups:
+            rs = [r for r in rs if self.ok(r)]
+            rs.sort(key=lambda r: int(r["params"]["N"]))
+            Ns = [int(r["params"]["N"]) for r in rs]
+            L1 = [r["L1"] for r in rs]
+            p = fit_slope(Ns, L1)
+            p2 = fit_slope(Ns[-2:], L1[-2:]) if len(Ns) >= 2 else None
+            slopes[label] = p
+            self.w("| %s | %s | %d | %s | %s |" % (label, ", ".join(map(str, Ns)) or "-", len(Ns),
+                                                 fmt(p, "%.2f"), fmt(p2, "%.2f")))
+        self.w()
+        return slopes
+
+    def conv_plot(self, test, groups, name, title):
+        plt = self.plt
+        fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
+        any_ = False
+        for label, rs, style in groups:
+            rs = sorted([r for r in rs if self.ok(r) and finite(r["L1"])], key=lambda r: int(r["params"]["N"]))
+            if not rs:
+                continue
+            any_ = True
+            Ns = [int(r["params"]["N"]) for r in rs]
+            L1 = [r["L1"] for r in rs]
+            p = fit_slope(Ns, L1)
+            ax.loglog(Ns, L1, style, label="%s%s" % (label, "" if p is None else " (p=%.2f)" % p))
+        if not any_:
+            plt.close(fig)
+            return None
+        ax.set_xlabel("N (particles per unit-cell side)" if test == "pulse" else "N (particles across [-1, 1])")
+        ax.set_ylabel("L1")
+        ax.set_title(title)
+        ax.grid(True, which="both", alpha=0.3)
+        legend(ax, fontsize=8)
+        return self.savefig(fig, name)
+
+    def wp_plot(self, groups, name, title):
+        plt = self.plt
+        fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
+        any_ = False
+        for label, rs, style in groups:
+            rs = sorted([r for r in rs if self.ok(r) and finite(r["L1"])], key=lambda r: int(r["params"]["N"]))
+            if not rs:
+                continue
+            any_ = True
+            ax.loglog([r["loop_time"] for r in rs], [r["L1"] for r in rs], style, label=label)
+            for r in rs:
+                ax.annotate(str(r["params"]["N"]), (r["loop_time"], r["L1"]), fontsize=6,
+                            xytext=(2, 2), textcoords="offset points")
+        if not any_:
+            plt.close(fig)
+            return None
+        ax.set_xlabel("wall time of the timed run (s)")
+        ax.set_ylabel("L1")
+        ax.set_title(title)
+        ax.grid(True, which="both", alpha=0.3)
+        legend(ax, fontsize=8)
+        return self.savefig(fig, name)
+
+    def ratio(self, hyp, par, what):
+        """Wall-time ratio hyperbolic / parabolic at equal L1 (see the text written)."""
+        hyp = {int(r["params"]["N"]): r for r in hyp if self.ok(r) and finite(r["L1"])}
+        par = {int(r["params"]["N"]): r for r in par if self.ok(r) and finite(r["L1"])}
+        common = sorted(set(hyp) & set(par))
+        if not common:
+            self.w("Hyperbolic/parabolic wall-time ratio at equal L1: not available (no N with both a "
+                   "hyperbolic and a parabolic run).")
+            self.w()
+            return None
+        N = common[-1]
+        h = hyp[N]
+        pts = sorted(par.values(), key=lambda r: r["L1"])
+        L1s = [r["L1"] for r in pts]
+        head = ("**Hyperbolic vs parabolic at equal L1** (%s). Method: take the largest N with both a "
+                "hyperbolic and a parabolic run (N = %d; hyperbolic L1 = %.3e in %.2f s) and find the "
+                "parabolic wall time at that L1 by linear interpolation of log(wall time) against log(L1) "
+                "between the two parabolic runs that bracket it (parabolic runs at N = %s). "
+                % (what, N, h["L1"], h["loop_time"], ", ".join(str(k) for k in sorted(par))))
+        if h["L1"] > L1s[-1]:
+            c = max(pts, key=lambda r: r["L1"])
+            ratio = h["loop_time"] / c["loop_time"]
+            self.w(head + "Here every parabolic run is more accurate than the hyperbolic one (the coarsest, "
+                   "N = %s, has L1 = %.3e in %.2f s), so no interpolation is possible without extrapolating; "
+                   "the parabolic method reaches a smaller error in %.2f s, which bounds the ratio: "
+                   "hyperbolic / parabolic wall time at equal L1 **>= %.3g**. At equal N (N = %d) the "
+                   "ratio is %.3g, with parabolic L1 = %.3e."
+                   % (c["params"]["N"], c["L1"], c["loop_time"], c["loop_time"], ratio, N,
+                      h["loop_time"] / par[N]["loop_time"], par[N]["L1"]))
+        elif h["L1"] < L1s[0]:
+            c = min(pts, key=lambda r: r["L1"])
+            ratio = h["loop_time"] / c["loop_time"]
+            self.w(head + "Here the hyperbolic run is more accurate than every parabolic run (the finest, "
+                   "N = %s, has L1 = %.3e in %.2f s), so the parabolic method needs more than %.2f s: "
+                   "hyperbolic / parabolic wall time at equal L1 **<= %.3g**. At equal N (N = %d) the "
+                   "ratio is %.3g, with parabolic L1 = %.3e."
+                   % (c["params"]["N"], c["L1"], c["loop_time"], c["loop_time"], ratio, N,
+                      h["loop_time"] / par[N]["loop_time"], par[N]["L1"]))
+        else:
+            t_par, how = interp_loglog(L1s, [r["loop_time"] for r in pts], h["L1"])
+            ratio = h["loop_time"] / t_par if t_par else None
+            self.w(head + "Interpolated parabolic wall time: %s s; hyperbolic / parabolic wall time at equal "
+                   "L1 = **%s**. At equal N (N = %d) the ratio is %.3g, with parabolic L1 = %.3e."
+                   % (fmt(t_par, "%.3g"), fmt(ratio, "%.3g"), N, h["loop_time"] / par[N]["loop_time"],
+                      par[N]["L1"]))
+        self.w()
+        return ratio
+
+    def cpar_section(self, test, name_N):
+        scan = self.sel(test, scan=True)
+        if not scan:
+            return
+        c, rows, rule = choose_cpar(scan, test)
+        self.w("**Parabolic time-step scan** (%s = %s, LESPH + recon, explicit parabolic mode, "
+               "dt = courant_parabolic h^2 / kappa): %s" % (name_N, scan[0]["params"]["N"], rule))
+        self.w()
+        self.w("| courant_parabolic | steps | wall (s) | L1 | umin | umax | bounded | stable |")
+        self.w("|---|---|---|---|---|---|---|---|")
+        for row in rows:
+            r = row["run"]
+            if self.ok(r):
+                self.w("| %g | %d | %.2f | %s | %.5f | %.5f | %s | %s |" % (
+                    row["cpar"], r["steps"], r["loop_time"], fmt(r["L1"]), r["umin"], r["umax"],
+                    "yes" if row["bounded"] else "no", "yes" if row["stable"] else "**no**"))
+            else:
+                self.w("| %g | FAILED (%s) | | | | | no | **no** |" % (row["cpar"], r.get("why", "")[:60]))
+        self.w()
+        self.w("Chosen courant_parabolic for the %s baseline: **%s**." % (test, fmt(c, "%g")))
+        self.w()
+
+    # ring -------------------------------------------------------------------------------------------
+    def ring(self):
+        if not self.sel("ring"):
+            return
+        d = input_defaults("ring")
+        S = self.S
+        rt, rt10 = S["ring_tau"], S["ring_tau10"]
+        self.w("## 2. Diffusion around a ring")
+        self.w()
+        self.w("N x N x 16 planar glass over [-1, 1]^2, u = 12 in 0.5 < r < 0.7, |phi| < pi/12, 10 elsewhere; "
+               "b = phi-hat for r < 0.95; kappa_par = %s, kappa_perp = 0, tau = %s, t_end = %s, courant %s. "
+               "`outside` = heat outside 0.5 < r < 0.7 as a fraction of the initial excess (exact: 0)."
+               % (d["kappa"], rt, d["tend"], d["courant"]))
+        self.w()
+        base = dict(mode="hyperbolic", dtensor="pair", nngb=64, tau=rt)
+        Ns = sorted({int(r["params"]["N"]) for r in self.sel("ring", scan=False)})
+        extra = [("outside", "outside", "%.4f"), ("dE_rel", "dE/E", "%.1e")]
+        self.w("### Variants (pair tensor D̄ij, 64 neighbours)")
+        self.w()
+        rows = []
+        for g, rc in VARIANTS:
+            for N in Ns:
+                r = self.one("ring", N=N, gradient=g, recon=rc, **base)
+                if r is not None:
+                    rows.append(([vlabel(g, rc), str(N)], r))
+        self.table(["variant", "N"], rows, extra)
+        groups = [(vlabel(g, rc), self.sel("ring", gradient=g, recon=rc, **base)) for g, rc in VARIANTS]
+        par_all = self.par_runs("ring")
+        self.w("Convergence:")
+        self.w()
+        slopes = self.conv_table("ring", groups + [("parabolic (LESPH + recon)", par_all)])
+
+        # D_i vs Dbar
+        own = self.sel("ring", gradient=BEST[0], recon=BEST[1], mode="hyperbolic", dtensor="own", nngb=64, tau=rt)
+        if own:
+            self.w("### Pair-averaged tensor D̄ij (`dtensor pair`) versus D_i (`dtensor own`), LESPH + recon")
+            self.w()
+            rows = []
+            for N in sorted({int(r["params"]["N"]) for r in own}):
+                for dt_ in ("pair", "own"):
+                    r = self.one("ring", N=N, gradient=BEST[0], recon=BEST[1], mode="hyperbolic",
+                                 dtensor=dt_, nngb=64, tau=rt)
+                    if r is not None:
+                        rows.append(([dt_, str(N)], r))
+            self.table(["dtensor", "N"], rows, extra)
+        # neighbours
+        nn = [r for r in self.sel("ring", gradient=BEST[0], recon=BEST[1], mode="hyperbolic",
+                                  dtensor="pair", tau=rt) if r["params"]["nngb"] != "64"]
+        if nn:
+            self.w("### Neighbour number, LESPH + recon")
+            self.w()
+            rows = []
+            for N in sorted({int(r["params"]["N"]) for r in nn}):
+                for n in S["nngb_set"]:
+                    r = self.one("ring", N=N, gradient=BEST[0], recon=BEST[1], mode="hyperbolic",
+                                 dtensor="pair", tau=rt, nngb=n)
+                    if r is not None:
+                        rows.append(([str(n), str(N)], r))
+            self.table(["neighbours", "N"], rows, extra)
+        # tau x 10
+        t10 = self.sel("ring", gradient=BEST[0], recon=BEST[1], mode="hyperbolic", dtensor="pair",
+                       nngb=64, tau=rt10)
+        if t10:
+            self.w("### tau = %s versus 10 tau = %s, LESPH + recon (exact: the hyperbolic solution at "
+                   "each tau, signal front at arc length v t)" % (rt, rt10))
+            self.w()
+            rows = []
+            for N in sorted({int(r["params"]["N"]) for r in t10}):
+                for t in (rt, rt10):
+                    r = self.one("ring", N=N, gradient=BEST[0], recon=BEST[1], mode="hyperbolic",
+                                 dtensor="pair", nngb=64, tau=t)
+                    if r is not None:
+                        rows.append(([t, str(N)], r))
+            self.table(["tau", "N"], rows, extra)
+        # parabolic
+        if par_all:
+            self.w("### Explicit parabolic baseline (LESPH + recon, pair tensor, 64 neighbours)")
+            self.w()
+            self.cpar_section("ring", "N")
+            rows = [(["parabolic", r["params"]["cpar"], str(r["params"]["N"])], r) for r in par_all]
+            self.table(["mode", "courant_parabolic", "N"], rows, extra)
+            self.ratio(self.sel("ring", gradient=BEST[0], recon=BEST[1], **base), par_all,
+                       "ring, LESPH + recon, pair tensor, 64 neighbours, wall = Loop time")
+            self.exact_gap("ring", self.sel("ring", gradient=BEST[0], recon=BEST[1], **base), par_all)
+        # findings
+        self.ring_findings(base, slopes)
+        # figures
+        cg = [(vlabel(g, rc), self.sel("ring", gradient=g, recon=rc, **base), st)
+              for (g, rc), st in zip(VARIANTS, ("o--", "o-", "s--", "s-"))]
+        cg.append(("parabolic", par_all, "k^-"))
+        if own:
+            cg.append(("LESPH + recon, D_i", own, "d:"))
+        if t10:
+            cg.append(("LESPH + recon, tau=%s" % rt10, t10, "v:"))
+        f = self.conv_plot("ring", cg, "ring_convergence.png", "ring: L1 vs N")
+        if f:
+            self.w("![ring convergence](%s)" % f)
+            self.w()
+        f = self.wp_plot(cg[:5], "ring_work_precision.png",
+                         "ring: L1 vs wall time (labels: N), hyperbolic and explicit parabolic")
+        if f:
+            self.w("![ring work-precision](%s)" % f)
+            self.w()
+        self.ring_profiles(base, par_all, t10)
+
+    def exact_gap(self, test, hyp, par):
+        """Size of the hyperbolic correction: L1 between the two exact solutions on the same particles."""
+        import numpy as np
+        hyp = {int(r["params"]["N"]): r for r in hyp if self.ok(r)}
+        par = {int(r["params"]["N"]): r for r in par if self.ok(r)}
+        rows = []
+        for N in sorted(set(hyp) & set(par)):
+            a, b = read_dump(hyp[N].get("dump")), None
+            if a is None:
+                continue
+            ea, ia = a["c_err"].copy(), a["id"].copy()
+            b = read_dump(par[N].get("dump"))
+            if b is None or len(b["id"]) != len(ia) or not np.array_equal(b["id"], ia):
+                continue
+            gap = float(np.mean(np.abs(ea - b["c_err"])))
+            rows.append((N, gap, hyp[N]["L1"], par[N]["L1"]))
+        if rows:
+            self.w("Size of the hyperbolic correction to the exact solution: L1 distance between the "
+                   "hyperbolic (tau = %s) and parabolic exact solutions on the same particles at t_end, "
+                   "next to the schemes' own errors:" % hyp[rows[0][0]]["params"]["tau"])
+            self.w()
+            self.w("| N | L1(exact_hyp - exact_par) | L1 hyperbolic run | L1 parabolic run |")
+            self.w("|---|---|---|---|")
+            for N, gap, lh, lp in rows:
+                self.w("| %d | %.3e | %.3e | %.3e |" % (N, gap, lh, lp))
+            self.w()
+
+    def ring_findings(self, base, slopes):
+        facts = []
+        Ns = sorted({int(r["params"]["N"]) for r in self.sel("ring", **base) if self.ok(r)})
+        # largest N where all four variants ran
+        full = [N for N in Ns if all(self.ok(self.one("ring", N=N, gradient=g, recon=rc, **base))
+                                     for g, rc in VARIANTS)]
+        if full:
+            N = full[-1]
+            vals = {(g, rc): self.one("ring", N=N, gradient=g, recon=rc, **base)["L1"] for g, rc in VARIANTS}
+            k = min(vals, key=vals.get)
+            facts.append("- At N = %d (largest N with all four variants) the smallest L1 is %s (%.3e); "
+                         "SPH + recon / LESPH + recon L1 ratio = %.3f." % (
+                             N, vlabel(*k), vals[k], vals[("sph", "yes")] / vals[("lesph", "yes")]))
+        if slopes:
+            s = {k: v for k, v in slopes.items() if v is not None and not k.startswith("parabolic")}
+            if s:
+                k = max(s, key=s.get)
+                facts.append("- Steepest fitted slope: %s, p = %.2f (tests.md: the AthenaPK grid anchor "
+                             "has L1 order >= 0.53)." % (k, s[k]))
+        ums = [r for r in self.sel("ring", scan=False) if self.ok(r) and r["params"]["mode"] == "hyperbolic"]
+        if ums:
+            worst = min(ums, key=lambda r: r["umin"])
+            facts.append("- Lowest umin over the hyperbolic ring runs: %.6f (%s); initial minimum 10, "
+                         "so the undershoot is %.2e." % (worst["umin"], worst["tag"], max(10.0 - worst["umin"], 0.0)))
+            for r in self.par_runs("ring"):
+                h = self.one("ring", N=r["params"]["N"], gradient=BEST[0], recon=BEST[1], mode="hyperbolic",
+                             dtensor="pair", nngb=64, tau=self.S["ring_tau"])
+                if self.ok(h) and self.ok(r):
+                    facts.append("- N = %s, LESPH + recon: heat outside the annulus hyperbolic %.4f, "
+                                 "parabolic %.4f; umin hyperbolic %.5f, parabolic %.5f." % (
+                                     r["params"]["N"], h["outside"], r["outside"], h["umin"], r["umin"]))
+            o = max(ums, key=lambda r: r.get("outside", -1))
+            facts.append("- Largest heat fraction outside the annulus: %.4f (%s)." % (o.get("outside", float("nan")), o["tag"]))
+        rt = self.S["ring_tau"]
+        for N in sorted({int(r["params"]["N"]) for r in self.sel("ring", dtensor="own")}):
+            a = self.one("ring", N=N, gradient=BEST[0], recon=BEST[1], mode="hyperbolic", dtensor="pair", nngb=64, tau=rt)
+            b = self.one("ring", N=N, gradient=BEST[0], recon=BEST[1], mode="hyperbolic", dtensor="own", nngb=64, tau=rt)
+            if self.ok(a) and self.ok(b):
+                facts.append("- N = %d: L1 with D̄ij %.3e, with D_i %.3e (%s by %.2f %%)." % (
+                    N, a["L1"], b["L1"], "D̄ij better" if a["L1"] < b["L1"] else "D_i better",
+                    100.0 * abs(a["L1"] - b["L1"]) / max(a["L1"], b["L1"])))
+        for N in sorted({int(r["params"]["N"]) for r in self.sel("ring", nngb=32)}):
+            a = self.one("ring", N=N, gradient=BEST[0], recon=BEST[1], mode="hyperbolic", dtensor="pair", nngb=32, tau=rt)
+            b = self.one("ring", N=N, gradient=BEST[0], recon=BEST[1], mode="hyperbolic", dtensor="pair", nngb=64, tau=rt)
+            if self.ok(a) and self.ok(b):
+                facts.append("- N = %d, LESPH + recon: L1 with 32 neighbours %.3e, with 64 %.3e (%s by %.1f %%)." % (
+                    N, a["L1"], b["L1"], "32 better" if a["L1"] < b["L1"] else "64 better",
+                    100.0 * abs(a["L1"] - b["L1"]) / max(a["L1"], b["L1"])))
+        if facts:
+            self.w("Observations (computed from the tables; the paper's claims are in tests.md §2):")
+            self.w()
+            self.md.extend(facts)
+            self.w()
+
+    def ring_profiles(self, base, par_all, t10):
+        import numpy as np
+        plt = self.plt
+        edges = np.linspace(-np.pi, np.pi, 145)
+
+        def prof(r, ax, label, style="-", exact=False, exact_label="exact", exact_style="k-"):
+            d = read_dump(r.get("dump")) if self.ok(r) else None
+            if d is None:
+                return False
+            rr = np.hypot(d["x"], d["y"])
+            m = (rr > 0.55) & (rr < 0.65)
+            phi = np.arctan2(d["y"][m], d["x"][m])
+            c, u = binned(phi, d["d_u"][m], edges)
+            ax.plot(c, u, style, lw=1, ms=2, label=label)
+            if exact:
+                c, e = binned(phi, d["c_err"][m], edges)
+                ax.plot(c, e, exact_style, lw=1.3, label=exact_label)
+            return True
+
+        Ns = sorted({int(r["params"]["N"]) for r in self.sel("ring", **base) if self.ok(r)})
+        full = [N for N in Ns if all(self.ok(self.one("ring", N=N, gradient=g, recon=rc, **base))
+                                     for g, rc in VARIANTS)]
+        fig, axs = plt.subplots(2, 2, figsize=(13, 8), constrained_layout=True)
+        have = False
+        if full:
+            N = full[-1]
+            for k, (g, rc) in enumerate(VARIANTS):
+                have |= prof(self.one("ring", N=N, gradient=g, recon=rc, **base), axs[0, 0], vlabel(g, rc),
+                             exact=(k == len(VARIANTS) - 1))
+            axs[0, 0].set_title("variants at N = %d" % N)
+        best = sorted(self.sel("ring", gradient=BEST[0], recon=BEST[1], **base), key=lambda r: int(r["params"]["N"]))
+        for k, r in enumerate(best):
+            have |= prof(r, axs[0, 1], "N = %s" % r["params"]["N"], exact=(k == len(best) - 1),
+                         exact_label="exact (N = %s particles)" % r["params"]["N"])
+        axs[0, 1].set_title("LESPH + recon, resolution")
+        if t10:
+            r = sorted(t10, key=lambda r: int(r["params"]["N"]))[-1]
+            have |= prof(r, axs[1, 0], "tau = %s, N = %s" % (r["params"]["tau"], r["params"]["N"]), exact=True,
+                         exact_label="exact, tau = %s" % r["params"]["tau"])
+            r2 = self.one("ring", N=r["params"]["N"], gradient=BEST[0], recon=BEST[1], **base)
+            if r2:
+                prof(r2, axs[1, 0], "tau = %s, N = %s" % (r2["params"]["tau"], r2["params"]["N"]), style="--",
+                     exact=True, exact_label="exact, tau = %s" % r2["params"]["tau"], exact_style="k:")
+            axs[1, 0].set_title("LESPH + recon, tau and 10 tau")
+        if par_all:
+            Np = sorted({int(r["params"]["N"]) for r in par_all if self.ok(r)})
+            if Np:
+                Nc = [N for N in Np if self.ok(self.one("ring", N=N, gradient=BEST[0], recon=BEST[1], **base))]
+                N = (Nc or Np)[-1]
+                rp = [r for r in par_all if int(r["params"]["N"]) == N][0]
+                have |= prof(rp, axs[1, 1], "parabolic, N = %d" % N, exact=True, exact_label="exact parabolic")
+                rh = self.one("ring", N=N, gradient=BEST[0], recon=BEST[1], **base)
+                if rh:
+                    prof(rh, axs[1, 1], "hyperbolic, N = %d" % N, style="--")
+                axs[1, 1].set_title("LESPH + recon, parabolic baseline")
+        for ax in axs.flat:
+            ax.set_xlabel("azimuth phi (rad), particles with 0.55 < r < 0.65")
+            ax.set_ylabel("u")
+            legend(ax, fontsize=7)
+            ax.grid(alpha=0.3)
+        if have:
+            self.w("Profiles: u against azimuth in 0.55 < r < 0.65 (means in 144 phi bins), with the exact "
+                   "solution evaluated at the same particles:")
+            self.w()
+            self.w("![ring profiles](%s)" % self.savefig(fig, "ring_profiles.png"))
+            self.w()
+        else:
+            plt.close(fig)
+        # maps and radial confinement: LESPH + recon hyperbolic at its largest N and the parabolic
+        # baseline at the same N where it exists
+        if best and self.ok(best[-1]):
+            Nm = best[-1]["params"]["N"]
+            rp = [r for r in par_all if r["params"]["N"] == Nm and self.ok(r)]
+            panels = [("hyperbolic", best[-1])] + ([("parabolic", rp[0])] if rp else [])
+            fig, axs = plt.subplots(1, len(panels) + 1, figsize=(6.2 * (len(panels) + 1), 5.2),
+                                    constrained_layout=True)
+            Nb = int(Nm)
+            redges = np.linspace(0.0, 1.0, 81)
+            drawn = False
+            for k, (label, r) in enumerate(panels):
+                d = read_dump(r.get("dump"))
+                if d is None:
+                    axs[k].axis("off")
+                    continue
+                drawn = True
+                H, _, _ = np.histogram2d(d["x"], d["y"], bins=Nb, range=[[-1, 1], [-1, 1]], weights=d["d_u"])
+                C, _, _ = np.histogram2d(d["x"], d["y"], bins=Nb, range=[[-1, 1], [-1, 1]])
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    M = H / C
+                im = axs[k].imshow(M.T, origin="lower", extent=[-1, 1, -1, 1], cmap="inferno")
+                fig.colorbar(im, ax=axs[k], label="u (mean over z in %d x %d cells)" % (Nb, Nb))
+                axs[k].set_aspect("equal")
+                axs[k].set_title("LESPH + recon %s, N = %s: u at t_end" % (label, Nm))
+                rr = np.hypot(d["x"], d["y"])
+                phi = np.abs(np.arctan2(d["y"], d["x"]))
+                mm = phi < np.pi / 12
+                c, u = binned(rr[mm], d["d_u"][mm], redges)
+                c, e = binned(rr[mm], d["c_err"][mm], redges)
+                axs[-1].plot(c, u, ".-", ms=3, lw=1, label="%s" % label)
+                axs[-1].plot(c, e, "k--" if k == 0 else "k:", lw=1, label="exact (%s)" % label)
+            axs[-1].axvspan(0.5, 0.7, color="0.9")
+            axs[-1].set_xlabel("r")
+            axs[-1].set_ylabel("u (means in r bins of 1/80, |phi| < pi/12)")
+            axs[-1].set_title("radial confinement (grey: initial annulus)")
+            legend(axs[-1], fontsize=7)
+            if drawn:
+                self.w("Maps of u at t_end (hyperbolic and parabolic, LESPH + recon) and the radial profile "
+                       "through the initial hot patch:")
+                self.w()
+                self.w("![ring map](%s)" % self.savefig(fig, "ring_map.png"))
+                self.w()
+            else:
+                plt.close(fig)
+
+    # pulse ------------------------------------------------------------------------------------------
+    def pulse(self):
+        if not self.sel("pulse"):
+            return
+        import numpy as np
+        plt = self.plt
+        d = input_defaults("pulse")
+        pt = self.S["pulse_tau"]
+        self.w("## 3. Anisotropic Gaussian pulse")
+        self.w()
+        self.w("N^3 glass in the unit periodic box, u = 1 + exp(-|x - x_c|^2 / (2 sigma0^2)), sigma0 = %s, "
+               "B along x, kappa_par = %s, kappa_perp = 0, tau = %s, t_end = %s, courant %s. "
+               "`sigma_perp` = transverse rms width of u - 1 over sigma0 (exact: 1)."
+               % (d["sigma0"], d["kappa"], pt, d["tend"], d["courant"]))
+        self.w()
+        base = dict(mode="hyperbolic", nngb=64, tau=pt)
+        extra = [("sigma_perp", "sigma_perp", "%.4f"), ("dE_rel", "dE/E", "%.1e")]
+        Ns = sorted({int(r["params"]["N"]) for r in self.sel("pulse", scan=False)})
+        self.w("### Variants (64 neighbours)")
+        self.w()
+        rows = []
+        for g, rc in VARIANTS:
+            for N in Ns:
+                r = self.one("pulse", N=N, gradient=g, recon=rc, **base)
+                if r is not None:
+                    rows.append(([vlabel(g, rc), str(N)], r))
+        self.table(["variant", "N"], rows, extra)
+        par_all = self.par_runs("pulse")
+        groups = [(vlabel(g, rc), self.sel("pulse", gradient=g, recon=rc, **base)) for g, rc in VARIANTS]
+        nn = [r for r in self.sel("pulse", gradient=BEST[0], recon=BEST[1], mode="hyperbolic", tau=pt)
+              if r["params"]["nngb"] != "64"]
+        ngroups = []
+        for n in self.S["nngb_set"]:
+            if n == 64:
+                continue
+            rs = self.sel("pulse", gradient=BEST[0], recon=BEST[1], mode="hyperbolic", tau=pt, nngb=n)
+            if rs:
+                ngroups.append(("LESPH + recon, %d neighbours" % n, rs))
+        if nn:
+            self.w("### Neighbour number, LESPH + recon")
+            self.w()
+            rows = []
+            for N in sorted({int(r["params"]["N"]) for r in nn}):
+                for n in self.S["nngb_set"]:
+                    r = self.one("pulse", N=N, gradient=BEST[0], recon=BEST[1], mode="hyperbolic", tau=pt, nngb=n)
+                    if r is not None:
+                        rows.append(([str(n), str(N)], r))
+            self.table(["neighbours", "N"], rows, extra)
+        self.w("Convergence:")
+        self.w()
+        slopes = self.conv_table("pulse", groups + ngroups + [("parabolic (LESPH + recon)", par_all)])
+        if par_all:
+            self.w("### Explicit parabolic baseline (LESPH + recon, 64 neighbours)")
+            self.w()
+            self.cpar_section("pulse", "N")
+            rows = [(["parabolic", r["params"]["cpar"], str(r["params"]["N"])], r) for r in par_all]
+            self.table(["mode", "courant_parabolic", "N"], rows, extra)
+            self.ratio(self.sel("pulse", gradient=BEST[0], recon=BEST[1], **base), par_all,
+                       "pulse, LESPH + recon, 64 neighbours, wall = Loop time")
+            self.exact_gap("pulse", self.sel("pulse", gradient=BEST[0], recon=BEST[1], **base), par_all)
+        # findings
+        facts = []
+        full = [N for N in Ns if all(self.ok(self.one("pulse", N=N, gradient=g, recon=rc, **base))
+                                     for g, rc in VARIANTS)]
+        if full:
+            N = full[-1]
+            vals = {(g, rc): self.one("pulse", N=N, gradient=g, recon=rc, **base)["L1"] for g, rc in VARIANTS}
+            k = min(vals, key=vals.get)
+            facts.append("- At N = %d (largest N with all four variants) the smallest L1 is %s (%.3e)." % (
+                N, vlabel(*k), vals[k]))
+        for label, p in slopes.items():
+            if p is not None:
+                facts.append("- %s: fitted p = %.2f." % (label, p))
+        for r in par_all:
+            h = self.one("pulse", N=r["params"]["N"], gradient=BEST[0], recon=BEST[1], **base)
+            if self.ok(h) and self.ok(r):
+                facts.append("- N = %s, LESPH + recon: sigma_perp hyperbolic %.4f, parabolic %.4f (exact 1; "
+                             "spreading across B)." % (r["params"]["N"], h["sigma_perp"], r["sigma_perp"]))
+        if facts:
+            self.w("Observations (tests.md §3: LESPH + recon should converge with N, the others hit a "
+                   "glass-noise floor):")
+            self.w()
+            self.md.extend(facts)
+            self.w()
+        cg = [(vlabel(g, rc), self.sel("pulse", gradient=g, recon=rc, **base), st)
+              for (g, rc), st in zip(VARIANTS, ("o--", "o-", "s--", "s-"))]
+        cg.append(("parabolic", par_all, "k^-"))
+        for (label, rs), st in zip(ngroups, ("d:", "v:")):
+            cg.append((label, rs, st))
+        f = self.conv_plot("pulse", cg, "pulse_convergence.png", "pulse: L1 vs N")
+        if f:
+            self.w("![pulse convergence](%s)" % f)
+            self.w()
+        f = self.wp_plot(cg[:5], "pulse_work_precision.png",
+                         "pulse: L1 vs wall time (labels: N), hyperbolic and explicit parabolic")
+        if f:
+            self.w("![pulse work-precision](%s)" % f)
+            self.w()
+        # profiles
+        fig, axs = plt.subplots(1, 3, figsize=(16, 4.3), constrained_layout=True)
+        have = False
+
+        def prof(r, ax, label, along, style=".-", exact=False, exact_label="exact"):
+            dd = read_dump(r.get("dump")) if self.ok(r) else None
+            if dd is None:
+                return False
+            N = float(r["params"]["N"])
+            a, b, c = ("x", "y", "z") if along == "x" else ("y", "x", "z")
+            m = np.hypot(dd[b] - 0.5, dd[c] - 0.5) < 1.0 / N
+            edges = np.linspace(0.0, 1.0, int(N) + 1)
+            cc, u = binned(dd[a][m], dd["d_u"][m], edges)
+            ax.plot(cc, u, style, lw=1, ms=3, label=label)
+            if exact:
+                cc, e = binned(dd[a][m], dd["c_err"][m], edges)
+                ax.plot(cc, e, "k-", lw=1.3, label=exact_label)
+            return True
+
+        if full:
+            N = full[-1]
+            for k, (g, rc) in enumerate(VARIANTS):
+                have |= prof(self.one("pulse", N=N, gradient=g, recon=rc, **base), axs[0], vlabel(g, rc), "x",
+                             exact=(k == 3))
+                prof(self.one("pulse", N=N, gradient=g, recon=rc, **base), axs[2], vlabel(g, rc), "y",
+                     exact=(k == 3))
+            rp = [r for r in par_all if int(r["params"]["N"]) == N]
+            if rp:
+                prof(rp[0], axs[0], "parabolic (LESPH + recon)", "x", style="k^:")
+                prof(rp[0], axs[2], "parabolic (LESPH + recon)", "y", style="k^:")
+            axs[0].set_title("along B (x), N = %d" % N)
+            axs[2].set_title("across B (y), N = %d" % N)
+        best = sorted(self.sel("pulse", gradient=BEST[0], recon=BEST[1], **base), key=lambda r: int(r["params"]["N"]))
+        for k, r in enumerate(best):
+            have |= prof(r, axs[1], "N = %s" % r["params"]["N"], "x", exact=(k == len(best) - 1),
+                         exact_label="exact (N = %s particles)" % r["params"]["N"])
+        axs[1].set_title("LESPH + recon along x, resolution")
+        for ax in axs:
+            ax.set_ylabel("u (means in bins of 1/N, within 1/N of the axis)")
+            legend(ax, fontsize=7)
+            ax.grid(alpha=0.3)
+        axs[0].set_xlabel("x")
+        axs[1].set_xlabel("x")
+        axs[2].set_xlabel("y")
+        if have:
+            self.w("Profiles through the pulse centre (particles within 1/N of the axis), with the exact "
+                   "solution at the same particles:")
+            self.w()
+            self.w("![pulse profiles](%s)" % self.savefig(fig, "pulse_profiles.png"))
+            self.w()
+        else:
+            plt.close(fig)
+
+    def failures(self):
+        bad = [r for r in self.R if r.get("status") != "ok"]
+        if bad:
+            self.w("## Failed runs")
+            self.w()
+            self.w("| tag | reason |")
+            self.w("|---|---|")
+            for r in bad:
+                self.w("| %s | %s |" % (r.get("tag"), (r.get("why") or "").replace("|", "/")))
+            self.w()
+
+    def reproduce(self):
+        self.w("## Reproduce")
+        self.w()
+        self.w("Each run is one serial LAMMPS process started in `examples/<test>/`; the exact command "
+               "lines are in results.json (`cmd`) and `runs/<tag>.cmd`, the logs in `runs/<tag>.log`. "
+               "Example:")
+        self.w()
+        ex = next((r for r in self.R if r.get("cmd")), None)
+        if ex:
+            self.w("    cd %s && %s" % (ex["cwd"], ex["cmd"].replace(REPO, "<repo>")))
+            self.w()
+
+
+def write_raw(results, outdir):
+    keep = [dict(r) for r in results]
+    with open(os.path.join(outdir, "results.json"), "w") as f:
+        json.dump(keep, f, indent=1, sort_keys=True, default=str)
+    pkeys = sorted({k for r in results for k in r.get("params", {})})
+    rkeys = ["particles", "steps", "dt", "loop_time", "wall", "L1", "L2", "Linf", "energy",
+             "dE_rel", "umin", "umax", "outside", "sigma_perp", "lmp_id", "start"]
+    with open(os.path.join(outdir, "results.csv"), "w", newline="") as f:
+        wr = csv.writer(f)
+        wr.writerow(["test", "tag", "status", "scan"] + pkeys + rkeys + ["us_per_particle_step", "why"])
+        for r in sorted(results, key=lambda r: (r.get("test", ""), r.get("tag", ""))):
+            p = r.get("params", {})
+            ups = ""
+            if r.get("status") == "ok" and r.get("steps"):
+                ups = "%.4f" % (1e6 * r["loop_time"] / (r["particles"] * r["steps"]))
+            wr.writerow([r.get("test"), r.get("tag"), r.get("status"), int(bool(r.get("scan")))]
+                        + [p.get(k, "") for k in pkeys] + [r.get(k, "") for k in rkeys]
+                        + [ups, r.get("why", "")])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--mode", choices=["quick", "full", "smoke", "issue"], default="quick")
+    ap.add_argument("--smoke", action="store_true", help="same as --mode smoke")
+    ap.add_argument("--only", default="slab,ring,pulse", help="comma list of slab,ring,pulse")
+    ap.add_argument("--jobs", type=int, default=2, help="concurrent LAMMPS processes (default 2)")
+    ap.add_argument("--lmp", default=os.path.join(REPO, "build", "lmp"))
+    ap.add_argument("--out", default=None,
+                    help="output folder (default report/out; report/out_issue in issue mode)")
+    ap.add_argument("--publish", action="store_true",
+                    help="copy README.md, PNGs, results.json/csv to report/<mode>/")
+    ap.add_argument("--dry-run", action="store_true", help="list the runs and exit")
+    ap.add_argument("--reuse", dest="reuse", action="store_const", const="strict", default=None,
+                    help="reuse runs in <out>/runs whose command line, example input and LAMMPS binary are "
+                         "unchanged and whose log has a RESULT line (others are rerun)")
+    ap.add_argument("--reuse-any", dest="reuse", action="store_const", const="any",
+                    help="as --reuse, but compare only the command line (to regenerate tables and plots "
+                         "after editing this script, whatever the binary)")
+    ap.add_argument("--max-N", type=int, default=0,
+                    help="drop ring/pulse runs with N above this (a cheaper subset; 0: no cap)")
+    ap.add_argument("--timeout", type=float, default=None,
+                    help="per-run limit in seconds (default 1500 quick/smoke, none full)")
+    args = ap.parse_args()
+    if args.smoke:
+        args.mode = "smoke"
+    args.only = [t.strip() for t in args.only.split(",") if t.strip()]
+    for t in args.only:
+        if t not in TESTS:
+            ap.error("unknown test %s" % t)
+    if args.timeout is None:
+        args.timeout = 0 if args.mode == "full" else 1500
+    args.lmp = os.path.abspath(args.lmp)
+    if args.out is None:
+        args.out = os.path.join(REPO, "report", "out_issue" if args.mode == "issue" else "out")
+    args.out = os.path.abspath(args.out)
+    args.jobs = max(1, args.jobs)
+
+    runs, S = build_plan(args.mode, args.only)
+    # dedupe identical runs (the same tag is the same command)
+    seen, uniq = set(), []
+    for r in runs:
+        key = r.tag
+        if key in seen:
+            continue
+        seen.add(key)
+        uniq.append(r)
+    runs = uniq
+    if args.max_N > 0:
+        runs = [r for r in runs if r.test == "slab" or int(r.params["N"]) <= args.max_N]
+
+    if args.dry_run:
+        tot = 0.0
+        print("%d runs (%s mode, %s); parabolic runs with cpar=auto use the largest stable value of "
+              "the scan (%s)" % (len(runs), args.mode, ",".join(args.only),
+                                 ", ".join("%g" % c for c in S["cpar_scan"])))
+        for r in sorted(runs, key=lambda r: -r.est_cost()):
+            c = r.est_cost()
+            tot += c
+            print("  %-64s %9d particles  est %7.1f s   cd examples/%s && %s" % (
+                r.tag, r.npart(), c, r.test, " ".join(command(r, args.lmp, "<out>/runs"))))
+        print("estimated single-core total %.0f s, about %.0f s wall with %d jobs (rough)" % (
+            tot, tot / args.jobs, args.jobs))
+        return 0
+
+    if not os.path.exists(args.lmp):
+        print("warning: %s does not exist; every run will be reported as FAILED" % args.lmp)
+    rundir = os.path.join(args.out, "runs")
+    os.makedirs(rundir, exist_ok=True)
+    for f in os.listdir(args.out):
+        if f.endswith(".png") or f in ("README.md", "results.json", "results.csv"):
+            os.remove(os.path.join(args.out, f))
+    t_begin = datetime.datetime.now().astimezone()
+    args.commit = git_commit()
+    t0 = time.monotonic()
+    print("report: %d runs, mode %s, %d jobs, lmp %s, out %s" % (len(runs), args.mode, args.jobs,
+                                                                 args.lmp, args.out), flush=True)
+    results, cpar = run_all(runs, args, rundir)
+    S["cpar_chosen"] = cpar
+    t_runs = time.monotonic() - t0
+    write_raw(results, args.out)
+    rep = Report(results, S, args, args.out)
+    body_start = len(rep.md)
+    for section in (rep.slab, rep.ring, rep.pulse):
+        try:
+            section()
+        except Exception as e:      # an analysis/plot bug must not lose the raw results or the rest
+            import traceback
+            traceback.print_exc()
+            rep.plt.close("all")
+            rep.w()
+            rep.w("**Report generation error in %s:** %r (raw results are in results.json)"
+                  % (section.__name__, e))
+            rep.w()
+    rep.failures()
+    rep.reproduce()
+    body = rep.md[body_start:]
+    rep.md = []
+    total = time.monotonic() - t0
+    n_reused = sum(1 for r in results if r.get("reused"))
+    origin = None
+    tfile = os.path.join(args.out, "timing.json")
+    if n_reused and os.path.exists(tfile):
+        with open(tfile) as f:
+            origin = json.load(f)
+    rep.header(total, t_begin, origin, t_runs)
+    if n_reused:
+        rep.w("%d of %d runs were reused from earlier invocations (`--reuse`/`--reuse-any`)%s." % (
+            n_reused, len(results), "" if origin else "; their original timing is not recorded"))
+        rep.w()
+        if n_reused < len(results):
+            rep.w("This invocation: time spent in runs %.1f s; analysis and plots: %.1f s." % (
+                t_runs, total - t_runs))
+            rep.w()
+    else:
+        rep.w("Time spent in runs: %.1f s; analysis and plots: %.1f s." % (t_runs, total - t_runs))
+        rep.w()
+    rep.md += body
+    with open(os.path.join(args.out, "README.md"), "w") as f:
+        f.write("\n".join(rep.md) + "\n")
+    if n_reused < len(results):      # this invocation made runs: it is the origin of the next reuse
+        with open(tfile, "w") as f:
+            json.dump({"date": t_begin.strftime("%Y-%m-%d %H:%M:%S %Z").strip(), "commit": args.commit,
+                       "mode": args.mode, "only": args.only, "max_N": args.max_N,
+                       "total_wall": total, "run_wall": t_runs, "n_new": len(results) - n_reused,
+                       "n_reused": n_reused, "reused_from": origin if n_reused else None}, f, indent=1)
+    print("report written: %s (%.1f s)" % (os.path.join(args.out, "README.md"), total))
+    if args.publish:
+        dest = os.path.join(REPO, "report", args.mode)
+        os.makedirs(dest, exist_ok=True)
+        for f in os.listdir(dest):
+            if f.endswith(".png") or f in ("README.md", "results.json", "results.csv"):
+                os.remove(os.path.join(dest, f))
+        for f in ["README.md", "results.json", "results.csv"] + rep.figs:
+            shutil.copy(os.path.join(args.out, f), os.path.join(dest, f))
+        print("published to %s" % dest)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
