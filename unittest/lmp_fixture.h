@@ -8,6 +8,7 @@
 #include "input.h"
 #include "lammps.h"
 #include "modify.h"
+#include "group.h"
 #include "variable.h"
 
 #include <memory>

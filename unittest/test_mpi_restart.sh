@@ -57,5 +57,20 @@ for np in 1 2; do
   check "diffusion_restart_continues_np$np" python3 "$here/compare_dumps.py" ddyn_np$np.dump \
     drestarted_np$np.dump 1e-14
 done
+# pair_style hypdiff/hydro + KDK with adaptive step: ranks agree, restart continues
+for np in 1 2 4; do
+  check "hydro_np$np" mpirun -np $np --oversubscribe "$lmp" -in "$here/inputs/hydro.in" \
+    -var tag np$np -log none -screen none
+done
+for np in 2 4; do
+  # 30 dynamic steps amplify the summation-order round-off of the ranks
+  check "hydro_np1_vs_np$np" python3 "$here/compare_dumps.py" hdyn_np1.dump hdyn_np$np.dump 1e-10
+done
+for np in 1 2; do
+  check "hydro_restart_np$np" mpirun -np $np --oversubscribe "$lmp" \
+    -in "$here/inputs/hydro_restart.in" -var tag np$np -log none -screen none
+  check "hydro_restart_continues_np$np" python3 "$here/compare_dumps.py" hdyn_np$np.dump \
+    hrestarted_np$np.dump 1e-14
+done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -659,8 +659,9 @@ void FixHypDiffDiffusion::setup(int)
   for (auto *f : modify->get_fix_by_style("^hypdiff/diffusion$"))
     any_reset |= dynamic_cast<FixHypDiffDiffusion *>(f)->dtreset;
   if (any_reset) end_of_step();
+  if (fluid->auto_timestep()) fluid->refresh_timestep();    // the fluid's step includes ours
   const double dtl = dt_limit();
-  if (!any_reset && comm->me == 0 && update->dt > dtl * (1.0 + 1e-12))
+  if (!any_reset && !fluid->auto_timestep() && comm->me == 0 && update->dt > dtl * (1.0 + 1e-12))
     error->warning(FLERR, "fix hypdiff/diffusion {}: timestep {} exceeds the stability limit {} "
                    "({}); use timestep <= f_{} or dtreset yes", id, update->dt, dtl,
                    mode == Mode::HYPERBOLIC ? fmt::format("courant {}", courant)

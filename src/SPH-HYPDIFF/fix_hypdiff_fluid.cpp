@@ -9,7 +9,14 @@
 #include "domain.h"
 #include "error.h"
 #include "hypdiff_lmp_util.h"
+#include "fix_hypdiff_diffusion.h"
+#include "force.h"
 #include "modify.h"
+#include "output.h"
+#include "pair_hypdiff_hydro.h"
+#include "update.h"
+
+#include <limits>
 
 #include <cmath>
 #include <cstring>
@@ -30,8 +37,32 @@ FixHypDiffFluid::FixHypDiffFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid static", error);
       static_particles = utils::logical(FLERR, arg[iarg + 1], false, lmp);
       iarg += 2;
+    } else if (strcmp(arg[iarg], "integrate") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid integrate", error);
+      integrate = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "dt") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid dt", error);
+      if (strcmp(arg[iarg + 1], "auto") == 0) dt_auto = true;
+      else if (strcmp(arg[iarg + 1], "fixed") == 0) dt_auto = false;
+      else error->all(FLERR, "fix hypdiff/fluid dt: unknown value '{}' (allowed: auto, fixed)", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "courant_force") == 0) {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid courant_force", error);
+      courant_force = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(courant_force > 0.0)) error->all(FLERR, "fix hypdiff/fluid courant_force must be > 0");
+      iarg += 2;
     } else
-      error->all(FLERR, "Unknown fix hypdiff/fluid keyword '{}' (allowed: static)", arg[iarg]);
+      error->all(FLERR, "Unknown fix hypdiff/fluid keyword '{}' (allowed: static, integrate, dt, courant_force)",
+                 arg[iarg]);
+  }
+  if (integrate && static_particles)
+    error->all(FLERR, "fix hypdiff/fluid: integrate yes moves particles and needs static no");
+  if (integrate) {
+    time_integrate = 1;
+    scalar_flag = 1;
+    global_freq = 1;
+    extscalar = 0;
   }
 }
 
@@ -40,14 +71,16 @@ FixHypDiffFluid::FixHypDiffFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
 FixHypDiffFluid::~FixHypDiffFluid()
 {
   if (owns_state && id_state && modify->get_fix_by_id(id_state)) modify->delete_fix(id_state);
+  if (id_kdk && modify->get_fix_by_id(id_kdk)) modify->delete_fix(id_kdk);
   delete[] id_state;
+  delete[] id_kdk;
 }
 
 /* ---------------------------------------------------------------------- */
 
 int FixHypDiffFluid::setmask()
 {
-  return 0;
+  return integrate ? (INITIAL_INTEGRATE | FINAL_INTEGRATE | END_OF_STEP) : 0;
 }
 
 /* ----------------------------------------------------------------------
@@ -75,6 +108,20 @@ void FixHypDiffFluid::post_constructor()
     modify->add_fix(fmt::format("{} all property/atom d_u d_rho d_h ghost yes", id_state));
     owns_state = true;
   }
+  if (integrate) {
+    // the predicted values are made in initial_integrate and used after the atoms migrate:
+    // they travel with the atoms in a property/atom (re-created with the same ID on restart)
+    id_kdk = utils::strdup(std::string(id) + "_KDK");
+    if (!modify->get_fix_by_id(id_kdk))
+      modify->add_fix(fmt::format("{} all property/atom d_upred d2_vpred 3 d_ulast d2_vlast 3 ghost yes",
+                                  id_kdk));
+    index_upred = atom->find_custom("upred", flag, cols);
+    index_vpred = atom->find_custom("vpred", flag, cols);
+    index_ulast = atom->find_custom("ulast", flag, cols);
+    index_vlast = atom->find_custom("vlast", flag, cols);
+    if (index_upred < 0 || index_vpred < 0 || index_ulast < 0 || index_vlast < 0)
+      error->all(FLERR, "fix hypdiff/fluid integrate: could not create d_upred, d2_vpred, d_ulast, d2_vlast");
+  }
   int *index[3] = {&index_u, &index_rho, &index_h};
   const char *names[3] = {"u", "rho", "h"};
   for (int k = 0; k < 3; ++k) {
@@ -86,6 +133,8 @@ void FixHypDiffFluid::post_constructor()
 }
 
 double *FixHypDiffFluid::u() const { return atom->dvector[index_u]; }
+double **FixHypDiffFluid::vpred() const { return atom->darray[index_vpred]; }
+double *FixHypDiffFluid::upred() const { return atom->dvector[index_upred]; }
 double *FixHypDiffFluid::rho() const { return atom->dvector[index_rho]; }
 double *FixHypDiffFluid::h() const { return atom->dvector[index_h]; }
 
@@ -96,11 +145,132 @@ void FixHypDiffFluid::init()
   if (domain->dimension != 3)
     error->all(FLERR, "fix hypdiff/fluid requires dimension 3 (2d kernels are not implemented)");
   check_masses();
+  if (integrate) {
+    // The force pass uses the predicted v, u of the step. At the start of a run they are kept
+    // where v and u are still exactly what the last step left (a continued run, or a restart:
+    // the property/atom restores them), so that runs continue exactly; anywhere else (new
+    // atoms, velocity or set commands since) they start from the current v and u.
+    double **v = atom->v, **vp = vpred(), **vl = atom->darray[index_vlast];
+    double *uu = u(), *up = upred(), *ul = atom->dvector[index_ulast];
+    for (int i = 0; i < atom->nlocal; ++i) {
+      const bool same = v[i][0] == vl[i][0] && v[i][1] == vl[i][1] && v[i][2] == vl[i][2] && uu[i] == ul[i];
+      if (same) continue;
+      for (int d = 0; d < 3; ++d) vp[i][d] = v[i][d];
+      up[i] = uu[i];
+    }
+  }
 }
 
 void FixHypDiffFluid::setup(int)
 {
   check_masses();
+  if (integrate && dt_auto) reset_timestep(step_limit());
+}
+
+/* ----------------------------------------------------------------------
+   KDK leapfrog (physics.md §3/§4.2). The force pass of this step sees x^{n+1} and the
+   predicted v^{n+1} = v^{n+1/2} + dt/2 a^n, u^{n+1} = u^{n+1/2} + dt/2 (du/dt)^n.
+------------------------------------------------------------------------- */
+
+namespace {
+const double *hydro_dudt(LAMMPS *lmp)
+{
+  auto *pair = dynamic_cast<PairHypDiffHydro *>(lmp->force->pair);
+  return pair ? pair->dudt_hydro : nullptr;
+}
+}    // namespace
+
+void FixHypDiffFluid::initial_integrate(int)
+{
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  double *uu = u(), *up = upred();
+  double **vp = vpred();
+  const double *dudt = hydro_dudt(lmp);
+  const int *mask = atom->mask;
+  const double dt = update->dt, dth = 0.5 * dt;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (mask[i] & groupbit) {
+      const double dtfm = dth / (atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]);
+      const double du = dudt ? dth * dudt[i] : 0.0;
+      for (int d = 0; d < 3; ++d) {
+        v[i][d] += dtfm * f[i][d];
+        x[i][d] += dt * v[i][d];
+        vp[i][d] = v[i][d] + dtfm * f[i][d];
+      }
+      uu[i] += du;
+      up[i] = uu[i] + du;
+    } else {
+      for (int d = 0; d < 3; ++d) vp[i][d] = v[i][d];
+      up[i] = uu[i];
+    }
+  }
+}
+
+void FixHypDiffFluid::final_integrate()
+{
+  double **v = atom->v, **f = atom->f;
+  double *uu = u();
+  const double *dudt = hydro_dudt(lmp);
+  const int *mask = atom->mask;
+  const double dth = 0.5 * update->dt;
+  double **vl = atom->darray[index_vlast];
+  double *ul = atom->dvector[index_ulast];
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (mask[i] & groupbit) {
+      const double dtfm = dth / (atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]);
+      for (int d = 0; d < 3; ++d) v[i][d] += dtfm * f[i][d];
+      if (dudt) uu[i] += dth * dudt[i];
+    }
+    for (int d = 0; d < 3; ++d) vl[i][d] = v[i][d];
+    ul[i] = uu[i];
+  }
+}
+
+void FixHypDiffFluid::end_of_step()
+{
+  if (dt_auto) reset_timestep(step_limit());
+}
+
+/* ----------------------------------------------------------------------
+   global step limit: the pair Courant step, courant_force sqrt(h m/|f|) over the moving atoms,
+   and every fix hypdiff/diffusion's limit
+------------------------------------------------------------------------- */
+
+double FixHypDiffFluid::step_limit()
+{
+  double dt = std::numeric_limits<double>::infinity();
+  if (auto *pair = dynamic_cast<PairHypDiffHydro *>(force->pair)) dt = pair->dt_courant_local;
+  double **f = atom->f;
+  const double *hh = h();
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const double fn = std::sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]);
+    const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+    if (fn > 0.0) dt = std::min(dt, courant_force * std::sqrt(hh[i] * m / fn));
+  }
+  double all;
+  MPI_Allreduce(&dt, &all, 1, MPI_DOUBLE, MPI_MIN, world);
+  for (auto *fx : modify->get_fix_by_style("^hypdiff/diffusion$"))
+    all = std::min(all, dynamic_cast<FixHypDiffDiffusion *>(fx)->dt_limit());
+  dt_last = all;
+  return all;
+}
+
+void FixHypDiffFluid::reset_timestep(double dt)
+{
+  if (!std::isfinite(dt) || !(dt > 0.0) || dt == update->dt) return;
+  update->update_time();
+  update->dt = dt;
+  update->dt_default = 0;
+  if (force->pair) force->pair->reset_dt();
+  for (auto &ifix : modify->get_fix_list()) ifix->reset_dt();
+  output->reset_dt();
+}
+
+double FixHypDiffFluid::compute_scalar()
+{
+  return dt_last;
 }
 
 /* ----------------------------------------------------------------------

@@ -1,0 +1,98 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   SPH-HYPDIFF: GDSPH / LESPH hydrodynamics, physics.md §4.2 (Gasoline2, Wadsley et al. 2017)
+   with the reconstructed artificial viscosity of §2 (Eqs 13-14 applied to velocity).
+   Header-only pure functions: they sit in the pair loop of pair_style hypdiff/hydro and are
+   unit-tested without LAMMPS (unittest/test_hydro.cpp).
+
+   Conventions: r_ij = x_i - x_j, v_ij = v_i - v_j, gbar_ij the antisymmetric pair gradient
+   (SPH: [grad_i W(h_i) + grad_i W(h_j)]/2; LESPH: [C_i grad_i W(h_i) + C_j grad_i W(h_j)]/2).
+   Per pair (each side computes its own half; the two halves are exact negatives):
+     dv_i/dt += -m_j [ (P_i + P_j)/(rho_i rho_j) + Pi_ij ] gbar_ij
+     du_i/dt +=  m_j [ P_i/(rho_i rho_j) + Pi_ij/2 ] v_ij . gbar_ij
+   which conserve momentum exactly and total energy sum m (v^2/2 + u) in the time-continuous
+   limit.
+------------------------------------------------------------------------- */
+
+#ifndef LMP_HYPDIFF_HYDRO_H
+#define LMP_HYPDIFF_HYDRO_H
+
+#include "hypdiff_geometry.h"
+#include "hypdiff_limiter.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace HypDiff {
+
+// ---- ideal gas ----
+inline double ideal_gas_pressure(double rho, double u, double gamma) { return (gamma - 1.0) * rho * u; }
+inline double ideal_gas_sound_speed(double u, double gamma) { return std::sqrt(gamma * (gamma - 1.0) * std::max(u, 0.0)); }
+
+// ---- Balsara (1995) switch: f = |div v| / (|div v| + |curl v| + 1e-4 c/h) ----
+inline double balsara_switch(double divv, double curlv, double c, double h)
+{
+  const double a = std::fabs(divv);
+  const double d = a + std::fabs(curlv) + 1e-4 * c / h;
+  return d > 0.0 ? a / d : 1.0;
+}
+
+// ---- Monaghan viscosity (gasoline form) ----
+// mu_ij = hbar v_ij.r_ij / (r^2 + 0.01 hbar^2) for approaching pairs (v.r < 0), else 0.
+inline double av_mu(double hbar, double vr, double rsq)
+{
+  return vr < 0.0 ? hbar * vr / (rsq + 0.01 * hbar * hbar) : 0.0;
+}
+// Pi_ij = fbar (-alpha cbar mu + beta mu^2) / rhobar   (>= 0; 0 when receding)
+inline double av_pi(double mu, double cbar, double rhobar, double alpha, double beta, double fbar)
+{
+  return fbar * (-alpha * cbar * mu + beta * mu * mu) / rhobar;
+}
+
+// ---- velocity reconstruction for the viscosity (CRKSPH limiter, physics.md §2) ----
+// With the velocity-gradient tensors M_a = dv_a/dx_b of both particles, the limiter ratio uses
+// the projections a = r.M_i.r, b = r.M_j.r, and the midpoint velocities are
+//   v_i* = v_i - phi M_i r / 2,   v_j* = v_j + phi M_j r / 2;
+// for a linear velocity field both equal the midpoint velocity and v_ij* = 0 (no viscosity in
+// a smooth shear or expansion). Returns v_i* - v_j*.
+inline Vec3 reconstructed_velocity_difference(const Vec3 &vi, const Vec3 &vj, const Mat3 &Mi,
+                                              const Mat3 &Mj, const Vec3 &rij)
+{
+  const Vec3 Mir = Mi * rij, Mjr = Mj * rij;
+  const double phi = pair_limiter(rij.dot(Mir), rij.dot(Mjr));
+  return (vi - 0.5 * phi * Mir) - (vj + 0.5 * phi * Mjr);
+}
+
+// ---- the pair terms ----
+struct HydroPairResult {
+  Vec3 dv;          // contribution to dv_i/dt
+  double du = 0.0;  // contribution to du_i/dt
+  double visc = 0.0;  // Pi_ij (for diagnostics)
+};
+inline HydroPairResult hydro_pair(double mj, double rhoi, double rhoj, double Pi, double Pj,
+                                  const Vec3 &vij, const Vec3 &gbar, double Pi_visc)
+{
+  HydroPairResult out;
+  const double inv = 1.0 / (rhoi * rhoj);
+  out.dv = -mj * ((Pi + Pj) * inv + Pi_visc) * gbar;
+  out.du = mj * (Pi * inv + 0.5 * Pi_visc) * vij.dot(gbar);
+  out.visc = Pi_visc;
+  return out;
+}
+
+// ---- Courant step of one pair (gasoline, physics.md §4.2) ----
+// approaching: eta hbar / [0.625 (c_i + c_j) + 0.375 (alpha (c_i + c_j) + 2 beta |mu|)]
+// receding   : eta h_i / (2 max(c_i, c_j))   [written with hbar for symmetry]
+inline double pair_courant_dt(double eta, double hbar, double ci, double cj, double mu,
+                              double alpha, double beta)
+{
+  if (mu < 0.0) {
+    const double s = 0.625 * (ci + cj) + 0.375 * (alpha * (ci + cj) + 2.0 * beta * std::fabs(mu));
+    return s > 0.0 ? eta * hbar / s : 1e300;
+  }
+  const double c = std::max(ci, cj);
+  return c > 0.0 ? eta * hbar / (2.0 * c) : 1e300;
+}
+
+}    // namespace HypDiff
+
+#endif

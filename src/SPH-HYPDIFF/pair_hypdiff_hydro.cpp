@@ -1,0 +1,237 @@
+/* ----------------------------------------------------------------------
+   SPH-HYPDIFF: pair_style hypdiff/hydro (see the header and doc/pair_hypdiff_hydro.rst).
+------------------------------------------------------------------------- */
+
+#include "pair_hypdiff_hydro.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_hypdiff_fluid.h"
+#include "hypdiff_hydro.h"
+#include "hypdiff_lmp_util.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+using namespace HypDiff;
+
+PairHypDiffHydro::PairHypDiffHydro(LAMMPS *lmp) : PairHypDiff(lmp)
+{
+  comm_forward = 10;
+}
+
+PairHypDiffHydro::~PairHypDiffHydro()
+{
+  memory->destroy(vstate);
+  memory->destroy(ustate);
+  memory->destroy(vgrad);
+  memory->destroy(dudt_hydro);
+}
+
+void PairHypDiffHydro::settings(int narg, char **arg)
+{
+  reset_settings();
+  gamma = 5.0 / 3.0, av_alpha = 1.0, av_beta = 2.0, balsara = true, recon = false, courant = 0.4;
+  auto need = [&](int iarg, const char *kw) {
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, std::string("pair_style hypdiff/hydro ") + kw, error);
+  };
+  int iarg = 0;
+  while (iarg < narg) {
+    const char *kw = arg[iarg];
+    if (strcmp(kw, "gamma") == 0) {
+      need(iarg, kw);
+      gamma = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(gamma > 1.0)) error->all(FLERR, "pair_style hypdiff/hydro gamma must be > 1");
+      iarg += 2;
+    } else if (strcmp(kw, "av_alpha") == 0) {
+      need(iarg, kw);
+      av_alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(av_alpha >= 0.0)) error->all(FLERR, "pair_style hypdiff/hydro av_alpha must be >= 0");
+      iarg += 2;
+    } else if (strcmp(kw, "av_beta") == 0) {
+      need(iarg, kw);
+      av_beta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(av_beta >= 0.0)) error->all(FLERR, "pair_style hypdiff/hydro av_beta must be >= 0");
+      iarg += 2;
+    } else if (strcmp(kw, "balsara") == 0) {
+      need(iarg, kw);
+      balsara = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(kw, "recon") == 0) {
+      need(iarg, kw);
+      recon = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(kw, "courant") == 0) {
+      need(iarg, kw);
+      courant = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(courant > 0.0)) error->all(FLERR, "pair_style hypdiff/hydro courant must be > 0");
+      iarg += 2;
+    } else
+      parse_keyword(narg, arg, iarg);
+  }
+  finish_settings();
+}
+
+void PairHypDiffHydro::init_style()
+{
+  PairHypDiff::init_style();
+  if (fluid->static_particles)
+    error->all(FLERR, "pair_style hypdiff/hydro needs moving particles: use fix hypdiff/fluid static no");
+  // LESPH pair gradients need C_j of ghosts
+  if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
+}
+
+void PairHypDiffHydro::grow_hydro()
+{
+  if (atom->nmax <= hmax) return;
+  hmax = atom->nmax;
+  memory->destroy(vstate);
+  memory->destroy(ustate);
+  memory->destroy(vgrad);
+  memory->destroy(dudt_hydro);
+  memory->create(vstate, hmax, 3, "hypdiff/hydro:vstate");
+  memory->create(ustate, hmax, "hypdiff/hydro:ustate");
+  memory->create(vgrad, hmax, 10, "hypdiff/hydro:vgrad");
+  memory->create(dudt_hydro, hmax, "hypdiff/hydro:dudt");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairHypDiffHydro::force_pass(int, int)
+{
+  grow_hydro();
+  const int nlocal = atom->nlocal;
+  const bool predicted = fluid->integrating();
+  {
+    double **v = predicted ? fluid->vpred() : atom->v;
+    const double *u = predicted ? fluid->upred() : fluid->u();
+    for (int i = 0; i < nlocal; ++i) {
+      vstate[i][0] = v[i][0], vstate[i][1] = v[i][1], vstate[i][2] = v[i][2];
+      ustate[i] = u[i];
+    }
+  }
+  hydro_stage = 1;
+  comm->forward_comm(this, 4);
+
+  const double *h = fluid->h();
+  const double *rho = fluid->rho();
+  const bool lesph = gradient == Gradient::LESPH;
+  tagint badu = 0;
+  double badval = 0.0;
+
+  // pass 2: velocity-gradient tensor and Balsara switch
+  const bool need_grad = balsara || recon;
+  if (need_grad) {
+    for (int ii = 0; ii < list->inum; ++ii) {
+      const int i = list->ilist[ii];
+      Mat3 M = Mat3::Zero();
+      const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
+      for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
+        const Vec3 dv = Vec3(vstate[j][0], vstate[j][1], vstate[j][2]) - vi;
+        add_difference_gradient(M, mass_of(j) / rho[j], dv, kernel.dw_dr(r, h[i]) / r, rij);
+      });
+      if (lesph) M = M * unpack_symmetric(cmat[i]);
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) vgrad[i][3 * a + b] = M(a, b);
+      const double c = ideal_gas_sound_speed(ustate[i], gamma);
+      vgrad[i][9] = balsara ? balsara_switch(divergence(M), curl(M).norm(), c, h[i]) : 1.0;
+    }
+    hydro_stage = 2;
+    comm->forward_comm(this, 10);
+  }
+
+  // pass 3: forces, du/dt, Courant step
+  double **f = atom->f;
+  double dtmin = std::numeric_limits<double>::infinity();
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    if (!(ustate[i] > 0.0) && !badu) badu = atom->tag[i], badval = ustate[i];
+    const double Pi = ideal_gas_pressure(rho[i], ustate[i], gamma);
+    const double ci = ideal_gas_sound_speed(ustate[i], gamma);
+    const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
+    Mat3 Mi;
+    if (recon)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) Mi(a, b) = vgrad[i][3 * a + b];
+    const Mat3 Ci = lesph ? unpack_symmetric(cmat[i]) : Mat3::Identity();
+    const double fi = need_grad ? vgrad[i][9] : 1.0;
+    Vec3 acc = Vec3::Zero();
+    double du = 0.0;
+    for_each_in_support(i, cut_global, [&](int j, const Vec3 &rij, double r) {
+      const double Hmax = 2.0 * std::max(h[i], h[j]);
+      if (r >= Hmax) return;
+      const Vec3 gi = (kernel.dw_dr(r, h[i]) / r) * rij, gj = (kernel.dw_dr(r, h[j]) / r) * rij;
+      const Vec3 gbar = lesph ? Vec3(0.5 * (Ci * gi + unpack_symmetric(cmat[j]) * gj)) : Vec3(0.5 * (gi + gj));
+      const Vec3 vj(vstate[j][0], vstate[j][1], vstate[j][2]);
+      const Vec3 vij = vi - vj;
+      const double hbar = 0.5 * (h[i] + h[j]);
+      double vr = vij.dot(rij);
+      if (recon && vr < 0.0) {
+        Mat3 Mj;
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b) Mj(a, b) = vgrad[j][3 * a + b];
+        vr = reconstructed_velocity_difference(vi, vj, Mi, Mj, rij).dot(rij);
+      }
+      const double mu = av_mu(hbar, vr, r * r);
+      const double cj = ideal_gas_sound_speed(ustate[j], gamma);
+      const double fj = need_grad ? vgrad[j][9] : 1.0;
+      const double visc = mu < 0.0 ? av_pi(mu, 0.5 * (ci + cj), 0.5 * (rho[i] + rho[j]), av_alpha,
+                                           av_beta, 0.5 * (fi + fj))
+                                   : 0.0;
+      const double Pj = ideal_gas_pressure(rho[j], ustate[j], gamma);
+      const HydroPairResult p = hydro_pair(mass_of(j), rho[i], rho[j], Pi, Pj, vij, gbar, visc);
+      acc += p.dv;
+      du += p.du;
+      dtmin = std::min(dtmin, pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
+    });
+    const double mi = mass_of(i);
+    f[i][0] += mi * acc(0), f[i][1] += mi * acc(1), f[i][2] += mi * acc(2);
+    dudt_hydro[i] = du;
+  }
+  HypDiffUtil::error_if_bad_atom(lmp, badu, badval, "pair_style hypdiff/hydro",
+                                 "needs u > 0 (ideal gas), has u =");
+  dt_courant_local = dtmin;
+  hydro_stage = 0;    // the engine's own comm stages come first in the next evaluation
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairHypDiffHydro::pack_forward_comm(int n, int *list_, double *buf, int pbc, int *pbc_flags)
+{
+  if (hydro_stage == 0) return PairHypDiff::pack_forward_comm(n, list_, buf, pbc, pbc_flags);
+  int m = 0;
+  if (hydro_stage == 1) {
+    for (int k = 0; k < n; ++k) {
+      const int i = list_[k];
+      buf[m++] = vstate[i][0], buf[m++] = vstate[i][1], buf[m++] = vstate[i][2], buf[m++] = ustate[i];
+    }
+  } else {
+    for (int k = 0; k < n; ++k)
+      for (int c = 0; c < 10; ++c) buf[m++] = vgrad[list_[k]][c];
+  }
+  return m;
+}
+
+void PairHypDiffHydro::unpack_forward_comm(int n, int first, double *buf)
+{
+  if (hydro_stage == 0) return PairHypDiff::unpack_forward_comm(n, first, buf);
+  int m = 0;
+  if (hydro_stage == 1) {
+    for (int i = first; i < first + n; ++i)
+      vstate[i][0] = buf[m++], vstate[i][1] = buf[m++], vstate[i][2] = buf[m++], ustate[i] = buf[m++];
+  } else {
+    for (int i = first; i < first + n; ++i)
+      for (int c = 0; c < 10; ++c) vgrad[i][c] = buf[m++];
+  }
+}
+
+double PairHypDiffHydro::memory_usage()
+{
+  return PairHypDiff::memory_usage() + static_cast<double>(hmax) * 15 * sizeof(double);
+}

@@ -1,0 +1,68 @@
+/* ----------------------------------------------------------------------
+   SPH-HYPDIFF: unit tests of the GDSPH/LESPH hydro pair terms (hypdiff_hydro.h): momentum and
+   energy conservation per pair, the viscosity and Balsara switch, velocity reconstruction.
+------------------------------------------------------------------------- */
+
+#include "hypdiff_hydro.h"
+
+#include "gtest/gtest.h"
+
+#include <random>
+
+using namespace HypDiff;
+
+TEST(HydroPair, MomentumAndEnergyConservedPerPair)
+{
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 500; ++trial) {
+    const double mi = 1 + 0.5 * U(gen), mj = 1 + 0.5 * U(gen), ri = 1 + 0.3 * U(gen), rj = 1 + 0.3 * U(gen);
+    const double Pi = 1 + 0.5 * U(gen), Pj = 1 + 0.5 * U(gen), visc = 0.5 + 0.5 * U(gen);
+    const Vec3 vi(U(gen), U(gen), U(gen)), vj(U(gen), U(gen), U(gen));
+    const Vec3 gbar(U(gen), U(gen), U(gen));    // antisymmetric: j sees -gbar
+    const HydroPairResult a = hydro_pair(mj, ri, rj, Pi, Pj, vi - vj, gbar, visc);
+    const HydroPairResult b = hydro_pair(mi, rj, ri, Pj, Pi, vj - vi, Vec3(-gbar), visc);
+    EXPECT_NEAR((mi * a.dv + mj * b.dv).norm(), 0.0, 1e-14);
+    // d/dt [m_i (v_i^2/2 + u_i) + m_j (v_j^2/2 + u_j)] = 0
+    const double dE = mi * (vi.dot(a.dv) + a.du) + mj * (vj.dot(b.dv) + b.du);
+    EXPECT_NEAR(dE, 0.0, 1e-13);
+  }
+}
+
+TEST(Viscosity, OnlyForApproachingPairsAndPositive)
+{
+  EXPECT_EQ(av_mu(0.1, 0.3, 0.01), 0.0);    // receding
+  const double mu = av_mu(0.1, -0.3, 0.01);
+  EXPECT_LT(mu, 0.0);
+  EXPECT_GT(av_pi(mu, 1.0, 1.0, 1.0, 2.0, 1.0), 0.0);
+  EXPECT_EQ(av_pi(mu, 1.0, 1.0, 1.0, 2.0, 0.0), 0.0);    // Balsara f = 0: no viscosity
+}
+
+TEST(Viscosity, BalsaraSwitch)
+{
+  EXPECT_NEAR(balsara_switch(-2.0, 0.0, 1.0, 1.0), 2.0 / (2.0 + 1e-4), 1e-14);    // compression: ~1
+  EXPECT_LT(balsara_switch(1e-6, 5.0, 1.0, 1.0), 1e-6);                         // pure shear: ~0
+  EXPECT_GE(balsara_switch(0.0, 0.0, 0.0, 1.0), 0.0);
+}
+
+TEST(Reconstruction, LinearVelocityFieldHasNoMidpointJump)
+{
+  // v = A x: the midpoint values agree, so a smooth compression carries no viscosity
+  Mat3 A;
+  A << -1.0, 0.2, 0.0, 0.1, -0.5, 0.3, 0.0, -0.2, -0.8;
+  const Vec3 xi(0.1, 0.2, 0.3), xj(0.15, 0.18, 0.33);
+  const Vec3 d = reconstructed_velocity_difference(A * xi, A * xj, A, A, xi - xj);
+  EXPECT_NEAR(d.norm(), 0.0, 1e-15);
+  // opposite-sign projections (a shock-like kink): no reconstruction, the raw difference
+  Mat3 B = -A;
+  const Vec3 raw = reconstructed_velocity_difference(A * xi, A * xj, A, B, xi - xj);
+  EXPECT_NEAR((raw - (A * xi - A * xj)).norm(), 0.0, 1e-15);
+}
+
+TEST(Courant, PairStep)
+{
+  // receding: eta hbar / (2 c)
+  EXPECT_NEAR(pair_courant_dt(0.4, 0.1, 1.0, 2.0, 0.0, 1.0, 2.0), 0.4 * 0.1 / 4.0, 1e-15);
+  // approaching pairs get a smaller step
+  EXPECT_LT(pair_courant_dt(0.4, 0.1, 1.0, 1.0, -1.0, 1.0, 2.0), pair_courant_dt(0.4, 0.1, 1.0, 1.0, 0.0, 1.0, 2.0));
+}

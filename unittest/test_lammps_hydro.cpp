@@ -1,0 +1,149 @@
+// Tests of pair_style hypdiff/hydro and the KDK integration of fix hypdiff/fluid inside a
+// LAMMPS instance: momentum conservation to round-off, energy conservation with the adaptive
+// step, a uniform state stays at rest, frozen particles, bad inputs.
+#include "atom.h"
+#include "fix.h"
+#include "lmp_fixture.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+// the 10^3 test glass as a gas: u from a formula, velocities from formulas, gamma 5/3
+void hydro_scene(Lmp &l, const std::string &pair_args, const std::string &uinit,
+                 const std::string &fluid_args = "integrate yes")
+{
+  read_glass(l);
+  l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes",
+          "fix fl all hypdiff/fluid " + fluid_args,
+          "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 cutoff auto 1.6 " + pair_args,
+          "pair_coeff * *", "variable u0 atom " + uinit, "set group all d_u v_u0",
+          "variable vx0 atom 0.3*sin(2*PI*y/10)", "variable vy0 atom 0.2*cos(2*PI*z/10)",
+          "variable vz0 atom 0.1*sin(2*PI*x/10)", "velocity all set v_vx0 v_vy0 v_vz0",
+          "variable mvx atom mass*vx", "variable mvy atom mass*vy", "variable mvz atom mass*vz",
+          "variable e atom mass*(0.5*(vx*vx+vy*vy+vz*vz)+d_u)",
+          "compute p all reduce sum v_mvx v_mvy v_mvz v_e", "thermo_style custom step dt c_p[*]",
+          "run 0 post no"});
+}
+
+}    // namespace
+
+struct HydroCase {
+  const char *name, *pair_args;
+};
+class HydroConservation : public ::testing::TestWithParam<HydroCase> {};
+
+TEST_P(HydroConservation, MomentumToRoundOffEnergyToTimeError)
+{
+  const auto &c = GetParam();
+  Lmp l;
+  hydro_scene(l, c.pair_args, "1.0+0.5*sin(2*PI*x/10)*cos(2*PI*y/10)+(z>5)");
+  const double p0[3] = {l.eval("c_p[1]"), l.eval("c_p[2]"), l.eval("c_p[3]")};
+  const double e0 = l.eval("c_p[4]");
+  l.cmd("run 40 post no");
+  // momentum: pair forces are exact negatives; the total mass is 1000
+  for (int d = 0; d < 3; ++d)
+    EXPECT_NEAR(l.eval("c_p[" + std::to_string(d + 1) + "]"), p0[d], 1e-12) << c.name << " dim " << d;
+  // energy: conserved by the pair terms, up to the time-integration error of the KDK
+  const double e1 = l.eval("c_p[4]");
+  EXPECT_LT(std::fabs(e1 - e0) / e0, 2e-3) << c.name;
+  EXPECT_GT(l.eval("time"), 0.5) << c.name;    // the adaptive step moved on
+  std::printf("%s: energy error %.3e over t = %.3f\n", c.name, (e1 - e0) / e0, l.eval("time"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Hydro, HydroConservation,
+                         ::testing::Values(HydroCase{"gdsph", "gradient sph"},
+                                           HydroCase{"lesph", "gradient lesph"},
+                                           HydroCase{"lesph_recon", "gradient lesph recon yes"},
+                                           HydroCase{"sph_no_balsara", "gradient sph balsara no"}),
+                         [](const auto &info) { return std::string(info.param.name); });
+
+TEST(Hydro, UniformGasAtRestStaysAtRest)
+{
+  // a glass at uniform u: pressure forces are glass noise only; LESPH removes most of it
+  for (const char *g : {"sph", "lesph"}) {
+    Lmp l;
+    hydro_scene(l, std::string("gradient ") + g, "1.0");
+    l.cmds({"velocity all set 0 0 0", "run 20 post no"});
+    double vmax = 0.0;
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i)
+      for (int d = 0; d < 3; ++d) vmax = std::max(vmax, std::fabs(l.lmp->atom->v[i][d]));
+    const double cs = std::sqrt(5.0 / 3.0 * 2.0 / 3.0);
+    std::printf("uniform gas, %s: max |v|/c_s = %.3e after t = %.3f\n", g, vmax / cs, l.eval("time"));
+    EXPECT_LT(vmax / cs, 0.05) << g;
+  }
+}
+
+TEST(Hydro, FrozenParticlesNeitherMoveNorHeat)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"region slab block INF INF INF INF 4 6 units box", "group frozen region slab",
+          "group mobile subtract all frozen", "neighbor 0.5 bin",
+          "fix fl mobile hypdiff/fluid integrate yes",
+          "pair_style hypdiff/hydro neighbors 64 cutoff auto 1.6", "pair_coeff * *",
+          "variable u0 atom 1.0+(x>5)", "set group all d_u v_u0", "velocity all set 0 0 0",
+          "variable fx atom x", "variable fu atom d_u", "fix keep frozen store/state 0 x y z d_u",
+          "run 20 post no"});
+  double dmax = 0.0;
+  auto *keep = l.lmp->modify->get_fix_by_id("keep");
+  ASSERT_NE(keep, nullptr);
+  int moved = 0;
+  int flag, cols;
+  const int iu = l.lmp->atom->find_custom("u", flag, cols);
+  const int groupbit = l.lmp->group->bitmask[l.lmp->group->find("frozen")];
+  double **stored = keep->array_atom;
+  for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+    if (!(l.lmp->atom->mask[i] & groupbit)) continue;
+    for (int d = 0; d < 3; ++d) dmax = std::max(dmax, std::fabs(l.lmp->atom->x[i][d] - stored[i][d]));
+    dmax = std::max(dmax, std::fabs(l.lmp->atom->dvector[iu][i] - stored[i][3]));
+    ++moved;
+  }
+  EXPECT_GT(moved, 0);
+  EXPECT_EQ(dmax, 0.0);
+}
+
+struct BadHydro {
+  const char *name;
+  std::vector<std::string> commands;
+  const char *expect;
+};
+class HydroBadInputs : public ::testing::TestWithParam<BadHydro> {};
+
+TEST_P(HydroBadInputs, GiveAClearError)
+{
+  const auto &b = GetParam();
+  const std::vector<std::string> setup = {"units lj", "atom_style atomic", "atom_modify map array",
+                                          "boundary p p p", "read_data " + GLASS};
+  const std::string msg = error_of(setup, b.commands);
+  EXPECT_NE(msg.find(b.expect), std::string::npos) << b.name << ": got '" << msg << "'";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Hydro, HydroBadInputs,
+    ::testing::Values(
+        BadHydro{"gamma", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro gamma 1"},
+                 "gamma must be > 1"},
+        BadHydro{"av_alpha", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro av_alpha -1"},
+                 "av_alpha must be >= 0"},
+        BadHydro{"courant", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro courant 0"},
+                 "courant must be > 0"},
+        BadHydro{"unknown_keyword", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro viscosity 1"},
+                 "gamma, av_alpha, av_beta, balsara, recon, courant"},
+        BadHydro{"static_hydro",
+                 {"fix f all hypdiff/fluid static yes", "pair_style hypdiff/hydro", "pair_coeff * *",
+                  "set group all d_u 1", "run 0"},
+                 "needs moving particles"},
+        BadHydro{"integrate_static", {"fix f all hypdiff/fluid static yes integrate yes"},
+                 "integrate yes moves particles and needs static no"},
+        BadHydro{"dt_value", {"fix f all hypdiff/fluid integrate yes dt sometimes"},
+                 "dt: unknown value 'sometimes' (allowed: auto, fixed)"},
+        BadHydro{"u_zero",
+                 {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro", "pair_coeff * *",
+                  "set group all d_u 1", "set atom 77 d_u 0", "run 0"},
+                 "atom 77 needs u > 0"}),
+    [](const auto &info) { return std::string(info.param.name); });
