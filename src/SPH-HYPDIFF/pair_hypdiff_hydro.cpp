@@ -146,14 +146,22 @@ void PairHypDiffHydro::force_pass(int, int)
     comm->forward_comm(this, 10);
   }
 
-  // pass 3: forces, du/dt, Courant step
+  // pass 3: forces, du/dt, Courant step. Pressures and sound speeds once per atom (local and
+  // ghost); pairs are tested against max(H_i, H_j)^2 before any square root.
+  const int nall = nlocal + atom->nghost;
+  pres.resize(nall);
+  csnd.resize(nall);
+  for (int i = 0; i < nall; ++i) {
+    pres[i] = ideal_gas_pressure(rho[i], ustate[i], gamma);
+    csnd[i] = ideal_gas_sound_speed(ustate[i], gamma);
+  }
+  double **x = atom->x;
   double **f = atom->f;
   double dtmin = std::numeric_limits<double>::infinity();
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     if (!(ustate[i] > 0.0) && !badu) badu = atom->tag[i], badval = ustate[i];
-    const double Pi = ideal_gas_pressure(rho[i], ustate[i], gamma);
-    const double ci = ideal_gas_sound_speed(ustate[i], gamma);
+    const double Pi = pres[i], ci = csnd[i], hi = h[i], rhoi = rho[i];
     const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
     Mat3 Mi;
     if (recon)
@@ -163,14 +171,20 @@ void PairHypDiffHydro::force_pass(int, int)
     const double fi = need_grad ? vgrad[i][9] : 1.0;
     Vec3 acc = Vec3::Zero();
     double du = 0.0;
-    for_each_in_support(i, cut_global, [&](int j, const Vec3 &rij, double r) {
-      const double Hmax = 2.0 * std::max(h[i], h[j]);
-      if (r >= Hmax) return;
-      const Vec3 gi = (kernel.dw_dr(r, h[i]) / r) * rij, gj = (kernel.dw_dr(r, h[j]) / r) * rij;
+    const int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    for (int jj = 0; jj < jnum; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      const double rsq = rij.squaredNorm();
+      const double Hmax = 2.0 * std::max(hi, h[j]);
+      if (rsq >= Hmax * Hmax || rsq == 0.0) continue;
+      const double r = std::sqrt(rsq);
+      const Vec3 gi = (kernel.dw_dr(r, hi) / r) * rij, gj = (kernel.dw_dr(r, h[j]) / r) * rij;
       const Vec3 gbar = lesph ? Vec3(0.5 * (Ci * gi + unpack_symmetric(cmat[j]) * gj)) : Vec3(0.5 * (gi + gj));
       const Vec3 vj(vstate[j][0], vstate[j][1], vstate[j][2]);
       const Vec3 vij = vi - vj;
-      const double hbar = 0.5 * (h[i] + h[j]);
+      const double hbar = 0.5 * (hi + h[j]);
       double vr = vij.dot(rij);
       if (recon && vr < 0.0) {
         Mat3 Mj;
@@ -178,18 +192,18 @@ void PairHypDiffHydro::force_pass(int, int)
           for (int b = 0; b < 3; ++b) Mj(a, b) = vgrad[j][3 * a + b];
         vr = reconstructed_velocity_difference(vi, vj, Mi, Mj, rij).dot(rij);
       }
-      const double mu = av_mu(hbar, vr, r * r);
-      const double cj = ideal_gas_sound_speed(ustate[j], gamma);
-      const double fj = need_grad ? vgrad[j][9] : 1.0;
-      const double visc = mu < 0.0 ? av_pi(mu, 0.5 * (ci + cj), 0.5 * (rho[i] + rho[j]), av_alpha,
-                                           av_beta, 0.5 * (fi + fj))
-                                   : 0.0;
-      const double Pj = ideal_gas_pressure(rho[j], ustate[j], gamma);
-      const HydroPairResult p = hydro_pair(mass_of(j), rho[i], rho[j], Pi, Pj, vij, gbar, visc);
+      const double mu = av_mu(hbar, vr, rsq);
+      const double cj = csnd[j];
+      double visc = 0.0;
+      if (mu < 0.0) {
+        const double fj = need_grad ? vgrad[j][9] : 1.0;
+        visc = av_pi(mu, 0.5 * (ci + cj), 0.5 * (rhoi + rho[j]), av_alpha, av_beta, 0.5 * (fi + fj));
+      }
+      const HydroPairResult p = hydro_pair(mass_of(j), rhoi, rho[j], Pi, pres[j], vij, gbar, visc);
       acc += p.dv;
       du += p.du;
       dtmin = std::min(dtmin, pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
-    });
+    }
     const double mi = mass_of(i);
     f[i][0] += mi * acc(0), f[i][1] += mi * acc(1), f[i][2] += mi * acc(2);
     dudt_hydro[i] = du;

@@ -21,6 +21,8 @@ PairStyle(hypdiff/hydro,PairHypDiffHydro);
 
 #include "pair_hypdiff.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class PairHypDiffHydro : public PairHypDiff {
@@ -54,6 +56,7 @@ class PairHypDiffHydro : public PairHypDiff {
   double **vstate = nullptr;    // velocity used by the force pass (local + ghost)
   double *ustate = nullptr;     // u used by the force pass (local + ghost)
   double **vgrad = nullptr;     // M_i (9, row-major dv_a/dx_b) and Balsara f_i (local + ghost)
+  std::vector<double> pres, csnd;    // P and c_s of local + ghost atoms
   int hydro_stage = 0;          // 0: engine stages; 1: state; 2: gradients
   void grow_hydro();
 };
