@@ -17,7 +17,9 @@ failures = []
 
 def run(lmp, folder, inp, **vars):
     out = tempfile.mkdtemp(prefix="hypdiff_ex_")
-    cmd = [lmp, "-in", inp, "-log", "none", "-echo", "none", "-var", "out", out]
+    cmd = [lmp, "-in", inp, "-log", "none", "-echo", "none"]
+    if "out" not in vars:
+        cmd += ["-var", "out", out]
     for k, v in vars.items():
         cmd += ["-var", k, str(v)]
     p = subprocess.run(cmd, cwd=folder, capture_output=True, text=True)
@@ -26,7 +28,7 @@ def run(lmp, folder, inp, **vars):
         print(p.stdout[-3000:], p.stderr[-3000:])
         raise SystemExit(f"FAIL: {inp} {vars} did not finish")
     res = dict(kv.split("=", 1) for kv in line.split()[1:])
-    print(f"{inp} {vars}: L1 {res['L1']} drift {res['drift']} steps {res['steps']}")
+    print(f"{inp} {vars}: " + " ".join(f"{k}={res[k]}" for k in ("L1", "drift", "steps", "energy_drift") if k in res))
     return {k: (float(v) if k not in ("test", "tag") else v) for k, v in res.items()}
 
 
@@ -63,6 +65,24 @@ def main():
     check(p32["L1"] < 0.5 * p16["L1"], f"pulse converges: L1(32) {p32['L1']:.4g} < 0.5 L1(16)")
     for r in (par, perp, perp_norecon, r32, r64, p16, p32):
         check(abs(r["drift"]) < 1e-13, f"{r['tag']}: energy drift {r['drift']:.2e} below 1e-13")
+    # Sod shock tube (hydro, adaptive KDK): L1 of rho against the exact Riemann solution
+    sod = os.path.join(ex, "sod")
+    sys.path.insert(0, sod)
+    from sod_compare import l1_errors, read_dump
+    l1 = {}
+    for nx in (32, 64):
+        out = tempfile.mkdtemp(prefix="hypdiff_sod_")
+        r = run(lmp, sod, "in.sod", nx=nx, recon="yes", out=out)
+        with open(os.path.join(out, r["tag"] + ".time")) as f:
+            t = float(f.read().split()[0])
+        (lr, lv, lp), n = l1_errors(read_dump(os.path.join(out, r["tag"] + ".dump")), t)
+        l1[nx] = lr
+        print(f"sod nx={nx}: L1 rho {lr:.4g} v {lv:.4g} P {lp:.4g} (t = {t:.4f})")
+        check(abs(r["energy_drift"]) < 1e-3, f"sod nx={nx}: energy drift {r['energy_drift']:.2e} below 1e-3 (KDK, adaptive step)")
+        check(abs(r["momentum_x"] - r["momentum0"]) < 1e-14, f"sod nx={nx}: x momentum conserved to 1e-14")
+    # measured 2.03e-2 / 1.31e-2 (LESPH + recon)
+    check(l1[32] < 0.0225, f"sod nx=32 L1(rho) {l1[32]:.4g} < 0.0225")
+    check(l1[64] < 0.75 * l1[32], f"sod converges: L1(64) {l1[64]:.4g} < 0.75 L1(32)")
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1

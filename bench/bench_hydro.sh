@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Benchmark (not a test): time per particle-step of GDSPH/LESPH hydro (pair_style hypdiff/hydro
+# with the KDK of fix hypdiff/fluid) against LAMMPS' pair sph/rhosum + sph/idealgas with fix sph,
+# on the same particles; LESPH and reconstruction overheads; the cost of an unused module.
+#
+#   bash bench/bench_hydro.sh [LMP] [NSTEPS]
+#
+# Environment: RANKS (default "1 2"), REP (replication of the 4096-particle glass per dimension,
+# default 2 -> 32768 particles), HC_FACTOR (sph/idealgas runs NSTEPS x HC_FACTOR steps,
+# default 5), MPIRUN. Writes bench/results/hydro_vs_idealgas.md (+ logs).
+set -euo pipefail
+BENCH="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+ROOT="$(cd "$BENCH/.." && pwd)"
+LMP="${1:-$ROOT/build/lmp}"
+NSTEPS="${2:-50}"
+RANKS="${RANKS:-1 2}"
+REP="${REP:-2}"
+HC_FACTOR="${HC_FACTOR:-5}"
+MPIRUN="${MPIRUN:-mpirun}"
+GLASS="$ROOT/examples/glass/glass_16.data"
+[ -x "$LMP" ] || { echo "bench_hydro: LAMMPS binary '$LMP' not found" >&2; exit 1; }
+LMP="$(cd "$(dirname "$LMP")" && pwd)/$(basename "$LMP")"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+RESULTS="$BENCH/results"
+LOGS="$RESULTS/logs_hydro"
+mkdir -p "$LOGS"
+rm -f "$LOGS"/*.log
+WORK="$(mktemp -d "$BENCH/.work.XXXXXX")"
+trap 'rm -rf "$WORK"' EXIT
+awk -f "$BENCH/atomic_to_sph.awk" "$GLASS" > "$WORK/glass_sph.data"
+# support holding 64 neighbours at the glass's number density (unit spacing): (3*64/(4 pi))^(1/3)
+H="$(awk 'BEGIN {printf "%.12g", (3*64/(4*atan2(0,-1)))^(1/3)}')"
+
+run() {    # name ranks nsteps input -var...
+  local name="$1" np="$2" nsteps="$3" input="$4"; shift 4
+  echo "  $name, $np rank(s), $nsteps steps ..." >&2
+  (cd "$WORK" && "$MPIRUN" --oversubscribe -np "$np" "$LMP" -in "$BENCH/inputs/$input" \
+     -var rep "$REP" -var nsteps "$nsteps" "$@" -log "$LOGS/${name}_np${np}.log" -screen none) ||
+    { echo "bench_hydro: $name np=$np failed, see $LOGS/${name}_np${np}.log" >&2; exit 1; }
+}
+# us per particle-step (wall) of the last run in a log, and the neighbours per atom
+usps() { awk '/^Loop time of/ {t=$4; s=$9; n=$12} END {printf "%.4g", t/(s*n)*1e6}' "$1"; }
+
+VARIANTS="gdsph:sph:no:none lesph:lesph:no:none lesph_recon:lesph:yes:none gdsph_unused_bfield:sph:no:bfield gdsph_kappa0_diffusion:sph:no:diffusion"
+LOAD_BEFORE="$(cut -d' ' -f1-3 /proc/loadavg)"
+for np in $RANKS; do
+  for v in $VARIANTS; do
+    IFS=: read -r name grad recon extra <<< "$v"
+    run "$name" "$np" "$NSTEPS" hypdiff_hydro.in -var data "$GLASS" -var grad "$grad" -var recon "$recon" -var extra "$extra"
+  done
+  run idealgas "$np" "$((NSTEPS * HC_FACTOR))" sph_idealgas.in -var data "$WORK/glass_sph.data" -var H "$H"
+done
+LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg)"
+
+OUT="$RESULTS/hydro_vs_idealgas.md"
+{
+  echo "# Hydro step: pair_style hypdiff/hydro + fix hypdiff/fluid against sph/rhosum + sph/idealgas + fix sph"
+  echo
+  echo "Command: \`bash bench/bench_hydro.sh $*\` (REP=$REP, NSTEPS=$NSTEPS, HC_FACTOR=$HC_FACTOR)."
+  echo "Date $(date -u +%Y-%m-%d), commit $(git -C "$ROOT" rev-parse --short HEAD), $(nproc) cores"
+  echo "($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')), load before/after: $LOAD_BEFORE / $LOAD_AFTER."
+  echo "$((4096 * REP * REP * REP)) particles of the shipped glass as a gas (u = 1, small shear velocity), fixed step."
+  echo "hypdiff/hydro: every step h from the neighbour number, density, (LESPH: C_i), velocity gradients,"
+  echo "Balsara, forces over a full list. Baseline: fixed-h density (sph/rhosum) and ideal-gas forces"
+  echo "(sph/idealgas) over half lists, support H = $H (~64 neighbours). 'unused' rows: an unused d2_B"
+  echo "field declared, and a kappa = 0 diffusion channel, on top of gdsph."
+  echo "Times are wall-clock microseconds per particle-step (Loop time / (steps x particles))."
+  echo
+  echo "| variant | ranks | us/particle-step | ratio to sph/rhosum + sph/idealgas |"
+  echo "|---|---|---|---|"
+  for np in $RANKS; do
+    hc="$(usps "$LOGS/idealgas_np${np}.log")"
+    for v in $VARIANTS; do
+      name="${v%%:*}"
+      t="$(usps "$LOGS/${name}_np${np}.log")"
+      echo "| hypdiff/hydro $name | $np | $t | $(awk -v a="$t" -v b="$hc" 'BEGIN {printf "%.2f", a/b}') |"
+    done
+    echo "| sph/rhosum + sph/idealgas | $np | $hc | 1 |"
+  done
+} > "$OUT"
+cat "$OUT"
