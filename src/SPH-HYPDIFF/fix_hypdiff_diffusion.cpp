@@ -18,6 +18,7 @@
 #include "neighbor.h"
 #include "output.h"
 #include "pair_hypdiff.h"
+#include "pair_hypdiff_hydro.h"
 #include "update.h"
 #include "variable.h"
 
@@ -167,6 +168,7 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
     } else if (strcmp(kw, "gamma") == 0) {
       need(iarg, 2, kw);
       gamma = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      gamma_given = true;
       if (!(gamma > 1.0)) error->all(FLERR, "fix hypdiff/diffusion gamma must be > 1");
       iarg += 2;
     } else if (strcmp(kw, "epsilon") == 0) {
@@ -292,6 +294,9 @@ void FixHypDiffDiffusion::init()
   fluid = dynamic_cast<FixHypDiffFluid *>(fluids[0]);
   pair = HypDiffUtil::find_engine(lmp, "fix hypdiff/diffusion");
   lesph = pair->gradient == PairHypDiff::Gradient::LESPH;
+  // the sound speed of Eq. 12 is the gas's: take the hydro pair's gamma unless given
+  if (!gamma_given)
+    if (auto *hydro = dynamic_cast<PairHypDiffHydro *>(pair)) gamma = hydro->gamma;
   // LESPH pair gradients need C_j of ghosts; an SPH run with the linear-exact reconstruction
   // gradient needs C_i computed although the operators do not use it
   if (lesph) pair->ghost_cmat_requested = true;
@@ -734,6 +739,7 @@ void FixHypDiffDiffusion::final_integrate()
 
 void FixHypDiffDiffusion::end_of_step()
 {
+  if (fluid && fluid->auto_timestep()) return;    // the fluid's step already includes this limit
   double dt = std::numeric_limits<double>::infinity();
   for (auto *f : modify->get_fix_by_style("^hypdiff/diffusion$"))
     dt = std::min(dt, dynamic_cast<FixHypDiffDiffusion *>(f)->dt_limit());

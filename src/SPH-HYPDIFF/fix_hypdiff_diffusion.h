@@ -88,6 +88,7 @@ class FixHypDiffDiffusion : public Fix {
   double beta = 1.0;
   HypDiff::SpeedRule speed_rule = HypDiff::SpeedRule::MIN;
   double gamma = 5.0 / 3.0;
+  bool gamma_given = false;
   double epsilon = 0.01;
   double courant = 0.3, courant_parabolic = 0.4;
 

@@ -145,6 +145,8 @@ void FixHypDiffFluid::init()
   if (domain->dimension != 3)
     error->all(FLERR, "fix hypdiff/fluid requires dimension 3 (2d kernels are not implemented)");
   check_masses();
+  if (integrate && utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "fix hypdiff/fluid integrate yes does not support run_style respa");
   if (integrate) {
     // The force pass uses the predicted v, u of the step. At the start of a run they are kept
     // where v and u are still exactly what the last step left (a continued run, or a restart:
@@ -228,7 +230,15 @@ void FixHypDiffFluid::final_integrate()
 
 void FixHypDiffFluid::end_of_step()
 {
-  if (dt_auto) reset_timestep(step_limit());
+  if (dt_auto) {
+    reset_timestep(step_limit());
+  } else if (step_limit() < update->dt && !warned_dt) {
+    // dt fixed: the limit is still computed (global scalar) and a too large step is reported
+    if (comm->me == 0)
+      error->warning(FLERR, "fix hypdiff/fluid {}: timestep {} exceeds the step limit {} at step {} "
+                     "(use dt auto)", id, update->dt, dt_last, update->ntimestep);
+    warned_dt = true;
+  }
 }
 
 /* ----------------------------------------------------------------------

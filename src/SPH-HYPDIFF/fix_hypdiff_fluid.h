@@ -57,6 +57,7 @@ class FixHypDiffFluid : public Fix {
   bool dt_auto = true;         // integrate yes: step from the Courant and force limits (and diffusion)
   double courant_force = 0.25; // dt <= courant_force sqrt(h m / |f|)
   double dt_last = 0.0;        // the limit found at the last evaluation
+  bool warned_dt = false;
   int index_vpred = -1, index_upred = -1, index_vlast = -1, index_ulast = -1;
   char *id_kdk = nullptr;
   double step_limit();         // collective

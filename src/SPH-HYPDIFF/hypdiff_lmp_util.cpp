@@ -15,7 +15,7 @@ namespace HypDiffUtil {
   {
     auto *pair = dynamic_cast<PairHypDiff *>(lmp->force->pair);
     if (!pair)
-      lmp->error->all(FLERR, "{} requires pair_style hypdiff (or hypdiff/glass)", who);
+      lmp->error->all(FLERR, "{} requires pair_style hypdiff (or hypdiff/glass, hypdiff/hydro)", who);
     return pair;
   }
 

@@ -83,6 +83,11 @@ void PairHypDiffHydro::init_style()
   PairHypDiff::init_style();
   if (fluid->static_particles)
     error->all(FLERR, "pair_style hypdiff/hydro needs moving particles: use fix hypdiff/fluid static no");
+  // the pair computes du/dt, which only the fluid's own integrator applies (fix nve would move
+  // the particles with u frozen, silently breaking energy conservation)
+  if (!fluid->integrating())
+    error->all(FLERR, "pair_style hypdiff/hydro needs fix hypdiff/fluid integrate yes (it integrates u "
+               "with x and v)");
   // LESPH pair gradients need C_j of ghosts
   if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
 }

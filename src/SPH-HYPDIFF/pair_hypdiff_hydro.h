@@ -21,6 +21,7 @@ PairStyle(hypdiff/hydro,PairHypDiffHydro);
 
 #include "pair_hypdiff.h"
 
+#include <limits>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -41,7 +42,7 @@ class PairHypDiffHydro : public PairHypDiff {
   bool recon = false;
   double courant = 0.4;
   // smallest pair Courant step of the last force evaluation (this rank; inf if none)
-  double dt_courant_local = 0.0;
+  double dt_courant_local = std::numeric_limits<double>::infinity();
   double *dudt_hydro = nullptr;    // du/dt of the last force evaluation (local atoms)
 
  protected:
