@@ -114,9 +114,11 @@ class Run:
         if par:
             per *= 0.35
         if self.test == "slab":
-            # 44 steps at res 16, steps ~ res; set-up (replicate, first neighbour build, dump) is
-            # about as expensive as the timed run here, hence the factor 2
-            steps = 44.0 * 2.0 * slab_res(self) / 16.0
+            # 44 steps at res 16, steps ~ res; the set-up (replication, the first neighbour build,
+            # the exact solution, the dump) costs about 1e-4 s per particle, and a step costs about
+            # 1.4x a ring step per particle (measured here, 2 runs at a time: res 16 3.7 / 5.1 s,
+            # res 32 70 / 89 s process wall without / with recon)
+            return 0.5 + self.npart() * (1.0e-4 + 1.4 * per * 44.0 * slab_res(self) / 16.0)
         elif self.test == "ring":
             N = float(p["N"])
             if par:
@@ -825,9 +827,18 @@ class Report:
             self.w("| total wall time | %.1f s (sum of the runs' process wall times: %.1f s) |" % (total_wall, cpu_sum))
         self.w()
         if len(ids) > 1:
-            self.w("**Warning: the runs used %d different LAMMPS binaries (the binary was rebuilt while "
-                   "the report ran); results.json records `lmp_id` and `start` per run. Timings of runs "
-                   "made with different binaries are not comparable; rerun the report.**" % len(ids))
+            cnt = ", ".join("%d runs with %s" % (sum(1 for r in self.R if r.get("status") == "ok"
+                                                     and r.get("lmp_id", "not recorded") == i), i.split()[0])
+                            for i in ids)
+            self.w("**Warning: the runs used %d different LAMMPS binaries (%s: the binary was rebuilt while "
+                   "the report ran, or runs reused with `--reuse-any` were made with an earlier binary); "
+                   "results.json records `lmp_id` and `start` per run. Timings of runs made with different "
+                   "binaries are not comparable; rerun the report.**" % (len(ids), cnt))
+            self.w()
+        if self.args.mode == "issue":
+            self.w("Issue mode: the quick set plus ring N = 128 for all four variants (with the parabolic "
+                   "baseline at N = 128, as in quick) and slab res = 32 for every variant and orientation, "
+                   "so that every variant of the slab and the ring has at least three resolutions.")
             self.w()
         self.w("Wall time in the tables is LAMMPS' `Loop time` of the timed run (the diffusion steps "
                "only; set-up, glass replication and the dump are excluded; the whole-process wall time "
