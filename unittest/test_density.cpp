@@ -85,6 +85,19 @@ TEST(SmoothH, ReportsTheCutoffNeeded)
   EXPECT_EQ(none.status, HStatus::NEED_LARGER_CUTOFF);
 }
 
+TEST(SmoothH, CutoffSuggestionGrowsForAHollowNeighbourhood)
+{
+  // 400 neighbours, all just inside the cutoff (a particle in the emptied centre of a blast):
+  // the plain count exceeds 64 but the kernel-weighted number is far below it; the suggested
+  // support must be larger than the current one (it was once smaller: sedov example)
+  const Kernel k = Kernel::from_name("wendland/c4");
+  const double h_max = 1.0;
+  std::vector<double> r(400, 0.97 * 2.0 * h_max);
+  const HResult res = solve_h_smooth(k, r.data(), r.size(), 64, 1e-6, 0.0, h_max, 1.0);
+  ASSERT_EQ(res.status, HStatus::NEED_LARGER_CUTOFF);
+  EXPECT_GE(res.h_needed, 1.1 * h_max);
+}
+
 TEST(CountH, PlacesTheNthNeighbourOnTheSupportEdge)
 {
   auto r = lattice_distances(4, 0.25, 11);

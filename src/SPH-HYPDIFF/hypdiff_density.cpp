@@ -60,10 +60,14 @@ HResult solve_h_smooth(const Kernel &k, const double *r, int n, double target, d
       if (H >= Hmax) {
         res.status = HStatus::NEED_LARGER_CUTOFF;
         res.nngb = N;
-        // N ~ H^3 at the number density seen inside the cutoff (self term excluded)
+        // N ~ H^3, two estimates, the larger wins: from the plain count inside the cutoff (right
+        // when the self term dominates N at a small cutoff) and from the kernel-weighted N
+        // reached there (right when the count already exceeds the target while N does not,
+        // e.g. a hollow centre with its neighbours near the cutoff); at least 10 % more
         int inside = 0;
         for (int j = 0; j < n; ++j) inside += (r[j] < Hmax);
-        res.h_needed = h_max * std::cbrt((target + 1.0) / std::max(inside, 1));
+        res.h_needed = h_max * std::max({1.1, std::cbrt((target + 1.0) / std::max(inside, 1)),
+                                         std::cbrt(target / std::max(N, 1e-300))});
         res.h = h_max;
         return res;
       }
