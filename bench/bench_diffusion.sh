@@ -8,37 +8,8 @@
 # default 2 -> 32768 particles), HC_FACTOR (sph/heatconduction runs NSTEPS x HC_FACTOR steps,
 # default 5), MPIRUN. Writes bench/results/diffusion_vs_heatconduction.md (+ logs).
 set -euo pipefail
-BENCH="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-ROOT="$(cd "$BENCH/.." && pwd)"
-LMP="${1:-$ROOT/build/lmp}"
-NSTEPS="${2:-50}"
-RANKS="${RANKS:-1 2}"
-REP="${REP:-2}"
-HC_FACTOR="${HC_FACTOR:-5}"
-MPIRUN="${MPIRUN:-mpirun}"
-GLASS="$ROOT/examples/glass/glass_16.data"
-[ -x "$LMP" ] || { echo "bench_diffusion: LAMMPS binary '$LMP' not found" >&2; exit 1; }
-LMP="$(cd "$(dirname "$LMP")" && pwd)/$(basename "$LMP")"
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-RESULTS="$BENCH/results"
-LOGS="$RESULTS/logs_diffusion"
-mkdir -p "$LOGS"
-rm -f "$LOGS"/*.log
-WORK="$(mktemp -d "$BENCH/.work.XXXXXX")"
-trap 'rm -rf "$WORK"' EXIT
-awk -f "$BENCH/atomic_to_sph.awk" "$GLASS" > "$WORK/glass_sph.data"
-# support holding 64 neighbours at the glass's number density (unit spacing): (3*64/(4 pi))^(1/3)
-H="$(awk 'BEGIN {printf "%.12g", (3*64/(4*atan2(0,-1)))^(1/3)}')"
-
-run() {    # name ranks nsteps input -var...
-  local name="$1" np="$2" nsteps="$3" input="$4"; shift 4
-  echo "  $name, $np rank(s), $nsteps steps ..." >&2
-  (cd "$WORK" && "$MPIRUN" --oversubscribe -np "$np" "$LMP" -in "$BENCH/inputs/$input" \
-     -var rep "$REP" -var nsteps "$nsteps" "$@" -log "$LOGS/${name}_np${np}.log" -screen none) ||
-    { echo "bench_diffusion: $name np=$np failed, see $LOGS/${name}_np${np}.log" >&2; exit 1; }
-}
-# us per particle-step (wall) of the last run in a log, and the neighbours per atom
-usps() { awk '/^Loop time of/ {t=$4; s=$9; n=$12} END {printf "%.4g", t/(s*n)*1e6}' "$1"; }
+NAME=bench_diffusion
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/bench_common.sh"
 
 VARIANTS="lesph_recon:lesph:yes:hyperbolic sph_recon:sph:yes:hyperbolic lesph:lesph:no:hyperbolic sph:sph:no:hyperbolic parabolic_lesph:lesph:no:parabolic"
 LOAD_BEFORE="$(cut -d' ' -f1-3 /proc/loadavg)"
@@ -55,9 +26,7 @@ OUT="$RESULTS/diffusion_vs_heatconduction.md"
 {
   echo "# Diffusion step: fix hypdiff/diffusion against pair sph/heatconduction"
   echo
-  echo "Command: \`bash bench/bench_diffusion.sh $*\` (REP=$REP, NSTEPS=$NSTEPS, HC_FACTOR=$HC_FACTOR)."
-  echo "Date $(date -u +%Y-%m-%d), commit $(git -C "$ROOT" rev-parse --short HEAD), $(nproc) cores"
-  echo "($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')), load before/after: $LOAD_BEFORE / $LOAD_AFTER."
+  machine_header "$@"
   echo "$((4096 * REP * REP * REP)) particles of the shipped glass, 64 neighbours, static (geometry, h and"
   echo "the pair list are set up once and not timed). sph/heatconduction: isotropic, explicit, one"
   echo "pass over a half list, support H = $H (~64 neighbours)."
