@@ -743,13 +743,7 @@ void FixHypDiffDiffusion::end_of_step()
   double dt = std::numeric_limits<double>::infinity();
   for (auto *f : modify->get_fix_by_style("^hypdiff/diffusion$"))
     dt = std::min(dt, dynamic_cast<FixHypDiffDiffusion *>(f)->dt_limit());
-  if (!std::isfinite(dt) || dt == update->dt) return;
-  update->update_time();
-  update->dt = dt;
-  update->dt_default = 0;
-  if (force->pair) force->pair->reset_dt();
-  for (auto &ifix : modify->get_fix_list()) ifix->reset_dt();
-  output->reset_dt();
+  HypDiffUtil::reset_timestep(lmp, dt);
 }
 
 double FixHypDiffDiffusion::dt_limit() const

@@ -269,13 +269,7 @@ double FixHypDiffFluid::step_limit()
 
 void FixHypDiffFluid::reset_timestep(double dt)
 {
-  if (!std::isfinite(dt) || !(dt > 0.0) || dt == update->dt) return;
-  update->update_time();
-  update->dt = dt;
-  update->dt_default = 0;
-  if (force->pair) force->pair->reset_dt();
-  for (auto &ifix : modify->get_fix_list()) ifix->reset_dt();
-  output->reset_dt();
+  HypDiffUtil::reset_timestep(lmp, dt);
 }
 
 double FixHypDiffFluid::compute_scalar()

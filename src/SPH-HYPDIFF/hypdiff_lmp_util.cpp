@@ -4,9 +4,14 @@
 
 #include "hypdiff_lmp_util.h"
 
+#include "fix.h"
 #include "force.h"
+#include "modify.h"
+#include "output.h"
 #include "pair_hypdiff.h"
 #include "update.h"
+
+#include <cmath>
 
 namespace LAMMPS_NS {
 namespace HypDiffUtil {
@@ -25,6 +30,19 @@ namespace HypDiffUtil {
       lmp->error->all(FLERR, "{} was invoked on step {}, but pair hypdiff last ran on step {}; "
                       "invoke it on steps where forces are computed (e.g. in thermo or dump output)",
                       who, lmp->update->ntimestep, pair->last_compute_step);
+  }
+
+  void reset_timestep(LAMMPS *lmp, double dt)
+  {
+    Update *update = lmp->update;
+    if (!std::isfinite(dt) || !(dt > 0.0) || dt == update->dt) return;
+    // as fix dt/reset does: the elapsed time stays consistent, and styles that cache dt hear of it
+    update->update_time();
+    update->dt = dt;
+    update->dt_default = 0;
+    if (lmp->force->pair) lmp->force->pair->reset_dt();
+    for (auto &ifix : lmp->modify->get_fix_list()) ifix->reset_dt();
+    lmp->output->reset_dt();
   }
 
 }    // namespace HypDiffUtil

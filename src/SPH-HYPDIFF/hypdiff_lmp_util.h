@@ -34,6 +34,8 @@ namespace HypDiffUtil {
 
   // The active pair hypdiff engine (pair_style hypdiff or a derived style); error if none.
   PairHypDiff *find_engine(LAMMPS *lmp, const std::string &who);
+  // Set the global timestep to dt (finite, > 0, changed) the way fix dt/reset does.
+  void reset_timestep(LAMMPS *lmp, double dt);
   // Error unless the engine's per-atom results belong to the current timestep.
   void require_current(LAMMPS *lmp, const PairHypDiff *pair, const std::string &who);
 
