@@ -43,34 +43,30 @@ done
 cp mid_np2.restart mid_x.restart
 check "restart_np2_to_np1" mpirun -np 1 "$lmp" -in "$here/inputs/restart.in" -var tag x -log none -screen none
 check "restart_np2_to_np1_agrees" python3 "$here/compare_dumps.py" dyn_np2.dump restarted_x.dump 1e-11
-# fix hypdiff/diffusion: ranks agree, restart continues (u and the flux d2_flux_u)
-for np in 1 2 4; do
-  check "diffusion_np$np" mpirun -np $np --oversubscribe "$lmp" -in "$here/inputs/diffusion.in" \
-    -var tag np$np -log none -screen none
-done
-for np in 2 4; do
-  check "diffusion_np1_vs_np$np" python3 "$here/compare_dumps.py" ddyn_np1.dump ddyn_np$np.dump 1e-12
-done
-for np in 1 2; do
-  check "diffusion_restart_np$np" mpirun -np $np --oversubscribe "$lmp" \
-    -in "$here/inputs/diffusion_restart.in" -var tag np$np -log none -screen none
-  check "diffusion_restart_continues_np$np" python3 "$here/compare_dumps.py" ddyn_np$np.dump \
-    drestarted_np$np.dump 1e-14
-done
-# pair_style hypdiff/hydro + KDK with adaptive step: ranks agree, restart continues
-for np in 1 2 4; do
-  check "hydro_np$np" mpirun -np $np --oversubscribe "$lmp" -in "$here/inputs/hydro.in" \
-    -var tag np$np -log none -screen none
-done
-for np in 2 4; do
-  # 30 dynamic steps amplify the summation-order round-off of the ranks
-  check "hydro_np1_vs_np$np" python3 "$here/compare_dumps.py" hdyn_np1.dump hdyn_np$np.dump 1e-10
-done
-for np in 1 2; do
-  check "hydro_restart_np$np" mpirun -np $np --oversubscribe "$lmp" \
-    -in "$here/inputs/hydro_restart.in" -var tag np$np -log none -screen none
-  check "hydro_restart_continues_np$np" python3 "$here/compare_dumps.py" hdyn_np$np.dump \
-    hrestarted_np$np.dump 1e-14
-done
+# ranks_and_restart NAME PREFIX RANK_TOL: inputs/NAME.in on 1, 2, 4 ranks writes PREFIXdyn_<tag>.dump
+# and PREFIXmid_<tag>.restart; the dumps must agree to RANK_TOL, and inputs/NAME_restart.in,
+# continuing the restart, must reproduce the dump to 1e-14
+ranks_and_restart() {
+  local name=$1 prefix=$2 rank_tol=$3
+  for np in 1 2 4; do
+    check "${name}_np$np" mpirun -np $np --oversubscribe "$lmp" -in "$here/inputs/$name.in" \
+      -var tag np$np -log none -screen none
+  done
+  for np in 2 4; do
+    check "${name}_np1_vs_np$np" python3 "$here/compare_dumps.py" ${prefix}dyn_np1.dump \
+      ${prefix}dyn_np$np.dump "$rank_tol"
+  done
+  for np in 1 2; do
+    check "${name}_restart_np$np" mpirun -np $np --oversubscribe "$lmp" \
+      -in "$here/inputs/${name}_restart.in" -var tag np$np -log none -screen none
+    check "${name}_restart_continues_np$np" python3 "$here/compare_dumps.py" ${prefix}dyn_np$np.dump \
+      ${prefix}restarted_np$np.dump 1e-14
+  done
+}
+# fix hypdiff/diffusion (static): u and the flux d2_flux_u
+ranks_and_restart diffusion d 1e-12
+# pair_style hypdiff/hydro + KDK with adaptive step; 30 dynamic steps amplify the
+# summation-order round-off of the ranks
+ranks_and_restart hydro h 1e-10
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
