@@ -17,6 +17,7 @@ The PNG is written next to the first dump (<dump without .dump>.png) unless -o i
 """
 import argparse
 import os
+import sys
 
 import matplotlib
 
@@ -24,34 +25,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-
-def read_dump(path):
-    """Columns (dict name -> array) and box bounds of the last snapshot of a LAMMPS text dump."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    starts = [i for i, l in enumerate(lines) if l.startswith("ITEM: TIMESTEP")]
-    if not starts:
-        raise SystemExit(f"{path}: not a LAMMPS text dump")
-    lines = lines[starts[-1]:]
-    n = int(lines[lines.index("ITEM: NUMBER OF ATOMS") + 1])
-    kb = next(i for i, l in enumerate(lines) if l.startswith("ITEM: BOX BOUNDS"))
-    box = np.array([list(map(float, lines[kb + 1 + d].split()[:2])) for d in range(3)])
-    ka = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
-    names = lines[ka].split()[2:]
-    data = np.loadtxt(lines[ka + 1:ka + 1 + n], ndmin=2)
-    for need in ("x", "y", "z", "d_u", "c_err"):
-        if need not in names:
-            raise SystemExit(f"{path}: column {need} missing (has {' '.join(names)})")
-    return {c: data[:, k] for k, c in enumerate(names)}, box
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from plotlib import binned_mean as _binned_mean, read_dump as _read_dump  # noqa: E402
 
 
 def binned_mean(x, v, edges):
+    """Binned mean and the count per bin."""
     idx = np.digitize(x, edges) - 1
     ok = (idx >= 0) & (idx < len(edges) - 1)
-    s = np.bincount(idx[ok], weights=v[ok], minlength=len(edges) - 1)
-    c = np.bincount(idx[ok], minlength=len(edges) - 1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return s / c, c
+    return _binned_mean(x, v, edges), np.bincount(idx[ok], minlength=len(edges) - 1)
+
+
+def read_dump(path):
+    return _read_dump(path, ("x", "y", "z", "d_u", "c_err"))
 
 
 def main():
