@@ -63,6 +63,14 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
     return -1;
   };
 
+  // a number keyword: value > bound (strict) or >= bound, with the message naming the keyword
+  auto number = [&](int iarg, const char *kw, double bound, bool strict) {
+    need(iarg, 2, kw);
+    const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (strict ? !(v > bound) : !(v >= bound))
+      error->all(FLERR, "fix hypdiff/diffusion {} must be {} {}", kw, strict ? ">" : ">=", bound);
+    return v;
+  };
   int iarg = 3;
   while (iarg < narg) {
     const char *kw = arg[iarg];
@@ -117,9 +125,7 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
                                                                         : ZeroFieldRule::ISOTROPIC;
       iarg += 2;
     } else if (strcmp(kw, "bmin") == 0) {
-      need(iarg, 2, kw);
-      bmin = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(bmin >= 0.0)) error->all(FLERR, "fix hypdiff/diffusion bmin must be >= 0");
+      bmin = number(iarg, kw, 0.0, false);
       iarg += 2;
     } else if (strcmp(kw, "every") == 0) {
       need(iarg, 2, kw);
@@ -151,14 +157,10 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
       diss_kernel = choice(kw, arg[iarg + 1], {"kernel", "pair"}) == 0;
       iarg += 2;
     } else if (strcmp(kw, "alpha") == 0) {
-      need(iarg, 2, kw);
-      alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(alpha >= 0.0)) error->all(FLERR, "fix hypdiff/diffusion alpha must be >= 0");
+      alpha = number(iarg, kw, 0.0, false);
       iarg += 2;
     } else if (strcmp(kw, "beta") == 0) {
-      need(iarg, 2, kw);
-      beta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(beta >= 0.0)) error->all(FLERR, "fix hypdiff/diffusion beta must be >= 0");
+      beta = number(iarg, kw, 0.0, false);
       iarg += 2;
     } else if (strcmp(kw, "vdiss") == 0) {
       need(iarg, 2, kw);
@@ -166,26 +168,17 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
       speed_rule = c == 0 ? SpeedRule::MIN : (c == 1 ? SpeedRule::SOUND : SpeedRule::SIGNAL);
       iarg += 2;
     } else if (strcmp(kw, "gamma") == 0) {
-      need(iarg, 2, kw);
-      gamma = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      gamma = number(iarg, kw, 1.0, true);
       gamma_given = true;
-      if (!(gamma > 1.0)) error->all(FLERR, "fix hypdiff/diffusion gamma must be > 1");
       iarg += 2;
     } else if (strcmp(kw, "epsilon") == 0) {
-      need(iarg, 2, kw);
-      epsilon = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(epsilon > 0.0)) error->all(FLERR, "fix hypdiff/diffusion epsilon must be > 0");
+      epsilon = number(iarg, kw, 0.0, true);
       iarg += 2;
     } else if (strcmp(kw, "courant") == 0) {
-      need(iarg, 2, kw);
-      courant = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(courant > 0.0)) error->all(FLERR, "fix hypdiff/diffusion courant must be > 0");
+      courant = number(iarg, kw, 0.0, true);
       iarg += 2;
     } else if (strcmp(kw, "courant_parabolic") == 0) {
-      need(iarg, 2, kw);
-      courant_parabolic = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(courant_parabolic > 0.0))
-        error->all(FLERR, "fix hypdiff/diffusion courant_parabolic must be > 0");
+      courant_parabolic = number(iarg, kw, 0.0, true);
       iarg += 2;
     } else if (strcmp(kw, "dtreset") == 0) {
       need(iarg, 2, kw);
