@@ -30,17 +30,41 @@ import sys
 import time
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-TESTS = ("slab", "ring", "pulse")
+DIFF_TESTS = ("slab", "ring", "pulse")              # diffusion (RESULT line with L1)
+HYDRO_TESTS = ("sod", "sedov", "hydrostatic")       # hydro (RESULT line; errors from the dumps)
+TESTS = DIFF_TESTS + HYDRO_TESTS
+GROUPS = {"diffusion": DIFF_TESTS, "hydro": HYDRO_TESTS}   # --only aliases
 VARIANTS = [("sph", "no"), ("sph", "yes"), ("lesph", "no"), ("lesph", "yes")]
 BEST = ("lesph", "yes")
 # slab resolutions of the no-reconstruction variants in quick mode (the recon variants get 8, 16, 32)
 SLAB_RES_QUICK_NO = [8, 16, 32]
+# Sod nx of all four variants in quick mode, and the nx run for LESPH + recon only (nx = 128 for
+# all four variants would add about 3 single-core minutes and push quick past 15 min)
+SOD_NX_QUICK = [32, 64]
+SOD_NX_QUICK_BEST_EXTRA = [128]
+# Sedov variants (SPH, LESPH, LESPH + recon) and the fixed injection radius of the N = 32 runs
+# (2 h0 at N = 16, the default radius there; the default 2 h0 at N = 32 costs >= 8 min a run)
+SEDOV_VARIANTS = [("sph", "no"), ("lesph", "no"), ("lesph", "yes")]
+SEDOV_RINJ_ABS = "0.155"
+# hydrostatic atmosphere runs: (nx, gradient, recon, conduct, extra -var settings). A run to the
+# input's tend (5 t_buoy, ~3700 steps at nx = 8) costs 80-130 s here; two of them would take quick
+# past 15 min, so quick runs SPH and LESPH + recon to 2 t_buoy (tend 3.4641016 < 2 sqrt(3))
+HS_TEND_QUICK = "3.4641016"
+HS_QUICK = [(8, g, r, "0", {"tend": HS_TEND_QUICK}) for g, r in (("sph", "no"), BEST)]
+HS_FULL = [(8, g, r, "0", {}) for g, r in VARIANTS] + [(8, "lesph", "yes", "1", {})]
+HS_SMOKE = [(8, "lesph", "yes", "0", {"tend": "1.7320508"})]
 
 
 def slab_res(x):
     """Particles per unit length of a slab Run or result (absent from the parameters at 16)."""
     p = x.params if isinstance(x, Run) else x.get("params", {})
     return int(p.get("res", 16))
+
+
+def hydrostatic_ready():
+    """The hydrostatic example is used once its input and README are there."""
+    d = os.path.join(REPO, "examples", "hydrostatic")
+    return os.path.exists(os.path.join(d, "in.hydrostatic")) and os.path.exists(os.path.join(d, "README.md"))
 
 
 def vlabel(gradient, recon):
@@ -86,6 +110,14 @@ class Run:
             t = "slab_%s_%s_recon%s_n%s" % (p["orient"], p["gradient"], p["recon"], p["nngb"])
             if "res" in p:                # only set for res != 16, so the res 16 tags stay as before
                 t += "_r%s" % p["res"]
+        elif self.test == "sod":
+            t = "sod_nx%s_%s_recon%s_n%s" % (p["nx"], p["gradient"], p["recon"], p["nngb"])
+        elif self.test == "sedov":
+            t = "sedov_N%s_%s_recon%s_n%s" % (p["N"], p["gradient"], p["recon"], p["nngb"])
+            if "rinj_abs" in p:
+                t += "_r%s" % p["rinj_abs"]
+        elif self.test == "hydrostatic":
+            t = "hs_nx%s_%s_recon%s_c%s_n%s" % (p["nx"], p["gradient"], p["recon"], p["conduct"], p["nngb"])
         elif self.test == "ring":
             t = "ring_N%s_%s_recon%s_%s_n%s_tau%s_%s" % (p["N"], p["gradient"], p["recon"],
                                                         p["dtensor"], p["nngb"], p["tau"], p["mode"])
@@ -94,6 +126,8 @@ class Run:
                                                       p["nngb"], p["tau"], p["mode"])
         if p.get("mode") == "parabolic":
             t += "_cpar%s" % p["cpar"]
+        if self.test in HYDRO_TESTS and "tend" in p:      # shortened runs (smoke; hydrostatic quick)
+            t += "_t%s" % p["tend"]
         return t
 
     def npart(self):
@@ -102,10 +136,43 @@ class Run:
             return int(p.get("nx", 8)) * slab_res(self) ** 3
         if self.test == "ring":
             return int(p["N"]) ** 2 * 16
+        if self.test == "sod":
+            return 256 * int(p["nx"])                      # 16 x 16 x nx
+        if self.test == "hydrostatic":
+            return 36 * int(p["nx"]) ** 2                  # nx x 9 x 4 nx (frozen layer included)
         return int(p["N"]) ** 3
+
+    def hydro_cost(self):
+        """Rough single-core seconds of a hydro run (measured here, load average 2-3, Loop time
+        against process wall: the set-up and the dump add about 0.5 s + 6e-5 s per particle)."""
+        p = self.params
+        recon = 1.15 if p.get("recon") == "yes" else 1.0
+        if self.test == "sod":
+            # steps ~ 0.82 nx (25-26 at nx = 32, 52 at 64), about 15 us per particle-step without
+            # recon (nx = 32: 13-16 us; LESPH + recon nx = 32 / 64: 18 / 20 us under load)
+            nx = float(p["nx"])
+            return 0.5 + self.npart() * (6.0e-5 + 15.0e-6 * recon * 0.82 * nx)
+        if self.test == "sedov":
+            # N = 16: 7.6-8.4 s process wall (57-67 steps, the cutoff grows to 2.6 x); N = 32 with
+            # rinj_abs 0.155: 112-142 s (75-91 steps, cutoff 3.5-3.9 x, ~45 us per particle-step)
+            N = float(p["N"])
+            t = 8.0 * (N / 16.0) ** 4
+            if "tend" in p and float(p["tend"]) < 0.05:
+                # tend 0.01 (the smoke run): 17 steps, 2.2 s against 7.6 s for tend 0.05
+                t = 0.5 + (t - 0.5) * 0.25 * float(p["tend"]) / 0.01
+            return t
+        # hydrostatic
+        nx = float(p["nx"])
+        tend = float(p.get("tend", input_defaults("hydrostatic").get("tend", 8.66)))
+        cond = 1.55 if p.get("conduct") == "1" else 1.0
+        # nx = 8, 5 t_buoy: ~3700 steps, 111-132 s Loop time (13-15 us per particle-step), steps ~ nx
+        steps = 3700.0 * (nx / 8.0) * tend / 8.660254
+        return 1.0 + self.npart() * steps * 14.0e-6 * cond
 
     def est_cost(self, cpar_guess=0.4):
         """Rough single-core seconds, only for ordering the queue and the dry-run total."""
+        if self.test in HYDRO_TESTS:
+            return self.hydro_cost()
         p = self.params
         nngb = float(p.get("nngb", 64))
         per = 1.0e-6 * (nngb / 64.0) * (2.0 if p.get("recon") == "yes" else 1.0)
@@ -150,6 +217,9 @@ def build_plan(mode, only):
         S["cpar_scan"] = [0.05, 0.1, 0.2, 0.4, 0.8, 1.6]
         S["ring_scan_N"], S["pulse_scan_N"] = 32, 16
         S["slab_res"] = {"no": [8, 16, 32, 64], "yes": [8, 16, 32, 64]}
+        S["sod_nx"], S["sod_nx_best_extra"] = [32, 64, 128, 256], []
+        S["sedov"] = [(16, {}), (32, {"rinj_abs": SEDOV_RINJ_ABS})]
+        S["hs"] = HS_FULL
     elif mode in ("quick", "issue"):
         S["ring_N"] = [32, 64]
         S["ring_N_best_extra"] = [128]       # LESPH + recon only
@@ -163,6 +233,9 @@ def build_plan(mode, only):
         S["cpar_scan"] = [0.05, 0.1, 0.2, 0.4, 0.8, 1.6]
         S["ring_scan_N"], S["pulse_scan_N"] = 32, 16
         S["slab_res"] = {"no": SLAB_RES_QUICK_NO, "yes": [8, 16, 32]}
+        S["sod_nx"], S["sod_nx_best_extra"] = SOD_NX_QUICK, SOD_NX_QUICK_BEST_EXTRA
+        S["sedov"] = [(16, {})]
+        S["hs"] = HS_QUICK
         if mode == "issue":
             # quick's set plus what tests.md's ">= 3 resolutions for every variant" needs: ring
             # N = 128 for all four variants (the parabolic baseline already has N = 128 in quick)
@@ -171,6 +244,9 @@ def build_plan(mode, only):
             S["ring_N"] = [32, 64, 128]
             S["ring_N_best_extra"] = []
             S["slab_res"] = {"no": [8, 16, 32], "yes": [8, 16, 32]}
+            # and Sod nx = 32, 64, 128 for all four variants
+            S["sod_nx"] = sorted(set(SOD_NX_QUICK) | set(SOD_NX_QUICK_BEST_EXTRA))
+            S["sod_nx_best_extra"] = []
     elif mode == "smoke":
         S["ring_N"] = [16]
         S["ring_N_best_extra"] = []
@@ -184,6 +260,11 @@ def build_plan(mode, only):
         S["cpar_scan"] = [0.4, 1.6]
         S["ring_scan_N"], S["pulse_scan_N"] = 16, 8
         S["slab_res"] = {"no": [8, 16], "yes": [8, 16]}
+        # one tiny run each: Sod nx = 16 (1.7 s), Sedov N = 16 to t = 0.01 (2.2 s), hydrostatic
+        # to one buoyancy time
+        S["sod_nx"], S["sod_nx_best_extra"] = [], [16]
+        S["sedov"] = [(16, {"tend": "0.01"})]
+        S["hs"] = HS_SMOKE
     else:
         raise SystemExit("unknown mode %s" % mode)
     S["nngb_set"] = [32, 64, 128]
@@ -234,6 +315,22 @@ def build_plan(mode, only):
             add("ring", N=N, gradient=BEST[0], recon=BEST[1], dtensor="pair", nngb=64, tau=rt,
                 mode="parabolic", cpar="auto")
 
+    if "sod" in only:
+        for nx in S["sod_nx"]:
+            for g, r in (VARIANTS if mode != "smoke" else [BEST]):
+                add("sod", nx=nx, gradient=g, recon=r, nngb=64)
+        for nx in S["sod_nx_best_extra"]:
+            add("sod", nx=nx, gradient=BEST[0], recon=BEST[1], nngb=64)
+
+    if "sedov" in only:
+        for N, extra in S["sedov"]:
+            for g, r in (SEDOV_VARIANTS if mode != "smoke" else [BEST]):
+                add("sedov", N=N, gradient=g, recon=r, nngb=64, **extra)
+
+    if "hydrostatic" in only and hydrostatic_ready():
+        for nx, g, r, c, extra in S["hs"]:
+            add("hydrostatic", nx=nx, gradient=g, recon=r, conduct=c, nngb=64, **extra)
+
     if "pulse" in only:
         pt = S["pulse_tau"]
         variants = VARIANTS if mode != "smoke" else [BEST]
@@ -260,8 +357,22 @@ RESULT_RE = re.compile(r"^RESULT (.*)$", re.M)
 LOOP_RE = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.M)
 
 
-def parse_log(text):
-    """RESULT fields, the last Loop time line, and the first/last thermo row of the timed run."""
+HIST_RE = re.compile(r"^HIST (.*)$", re.M)
+
+
+def has_result(test, parsed):
+    """Whether a parsed log has the test's RESULT line (the diffusion tests print L1 in it; the
+    hydro tests' errors are computed from the dump afterwards)."""
+    if test in HYDRO_TESTS:
+        return parsed.get("test") == test and "steps" in parsed
+    return "L1" in parsed
+
+
+def parse_log(text, test=None):
+    """RESULT fields, the last Loop time line, and the first/last thermo row of the timed run.
+    Hydro tests run in several segments (Sedov's cutoff stages, the hydrostatic atmosphere's
+    reports every buoyancy time): their loop_time / loop_steps are the sums over the runs with
+    steps (for Sod, one run: its Loop time); their HIST lines are kept as the list `hist`."""
     out = {}
     m = RESULT_RE.findall(text)
     if m:
@@ -271,7 +382,7 @@ def parse_log(text):
                 try:
                     if k in ("test", "tag"):
                         out[k] = v
-                    elif k in ("particles", "steps", "nngb"):
+                    elif k in ("particles", "steps", "nngb", "stages", "fluid"):
                         out[k] = int(v)
                     else:
                         out[k] = float(v)
@@ -283,6 +394,27 @@ def parse_log(text):
         out["loop_time"] = float(t)
         out["procs"] = int(procs)
         out["loop_steps"] = int(steps)
+        if test in HYDRO_TESTS:
+            timed = [l for l in loops if int(l[2]) > 0]
+            out["loop_time"] = sum(float(l[0]) for l in timed)
+            out["loop_steps"] = sum(int(l[2]) for l in timed)
+            out["loop_runs"] = len(timed)
+    if test in HYDRO_TESTS:
+        hist = []
+        for line in HIST_RE.findall(text):
+            h = {}
+            for tok in line.split():
+                if "=" in tok:
+                    k, v = tok.split("=", 1)
+                    try:
+                        h[k] = v if k == "tag" else float(v)
+                    except ValueError:
+                        h[k] = v
+            hist.append(h)
+        if hist:
+            out["hist"] = hist
+        if finite(out.get("energy_drift")):
+            out["dE_rel"] = out["energy_drift"]
     # thermo block of the timed run: header line starting with Step, rows until Loop time
     blocks = re.findall(r"^\s*Step\s+Time\s+f_diff\[1\].*?\n(.*?)^Loop time", text, re.M | re.S)
     if blocks:
@@ -331,8 +463,8 @@ def execute(run, lmp, rundir, timeout, reuse):
                 prev.get("input_id") == input_id(run.test)
         if same:
             with open(logf, errors="replace") as f:
-                parsed = parse_log(f.read())
-            if "L1" in parsed:
+                parsed = parse_log(f.read(), run.test)
+            if has_result(run.test, parsed):
                 res.update(parsed)
                 res["status"] = "ok"
                 res["wall"] = prev.get("wall", float("nan"))
@@ -341,8 +473,9 @@ def execute(run, lmp, rundir, timeout, reuse):
                 res["start"] = prev.get("start", "not recorded")
                 dump = os.path.join(rundir, run.tag + ".dump")
                 res["dump"] = dump if os.path.exists(dump) else None
+                analyse_hydro(res)
                 return res
-    for f in (logf, outf, os.path.join(rundir, run.tag + ".dump")):
+    for f in [logf, outf] + [os.path.join(rundir, run.tag + e) for e in (".dump", ".time", ".hist")]:
         if os.path.exists(f):
             os.remove(f)
     env = dict(os.environ, OMP_NUM_THREADS="1")
@@ -370,15 +503,15 @@ def execute(run, lmp, rundir, timeout, reuse):
         if os.path.exists(f):
             with open(f, errors="replace") as fh:
                 text += fh.read() + "\n"
-    parsed = parse_log(text)
+    parsed = parse_log(text, run.test)
     res.update(parsed)
-    if rc == 0 and "L1" in parsed:
+    if rc == 0 and has_result(run.test, parsed):
         res["status"] = "ok"
     else:
         why = []
         if rc != 0:
             why.append("exit %s" % rc)
-        if "L1" not in parsed:
+        if not has_result(run.test, parsed):
             why.append("no RESULT line")
         if "error" in parsed:
             why.append(parsed["error"])
@@ -389,7 +522,54 @@ def execute(run, lmp, rundir, timeout, reuse):
     with open(cmdf, "w") as f:
         json.dump({"cmd": res["cmd"], "rundir": rundir, "wall": wall, "lmp_id": res["lmp_id"],
                    "start": res["start"], "input_id": input_id(run.test)}, f)
+    analyse_hydro(res)
     return res
+
+
+def example_module(test, name):
+    """Import an analysis script of examples/<test>/ (sod_compare, plot_sod, sedov_analysis)."""
+    import importlib
+    d = os.path.join(REPO, "examples", test)
+    if d not in sys.path:
+        sys.path.insert(0, d)
+    return importlib.import_module(name)
+
+
+def dump_time(dump):
+    """The end time in-files write next to the dump (<tag>.time)."""
+    with open(dump[:-5] + ".time" if dump.endswith(".dump") else dump + ".time") as f:
+        return float(f.read().split()[0])
+
+
+def analyse_hydro(res):
+    """Errors of an ok hydro run from its dump, with the examples' own analysis scripts: Sod:
+    sod_compare.l1_errors against the exact Riemann solution at the time in <dump>.time; Sedov:
+    sedov_analysis.analyse (shock radius, peak density, L1_rho). The hydrostatic atmosphere needs
+    none (its HIST/RESULT lines are the measurement). A failure marks the run FAILED with the
+    reason (the LAMMPS run itself is kept: --reuse does not rerun it)."""
+    test = res.get("test")
+    if res.get("status") != "ok" or test not in ("sod", "sedov"):
+        return
+    try:
+        dump = res.get("dump")
+        if not dump:
+            raise RuntimeError("no dump written")
+        t = dump_time(dump)
+        res["t_end"] = t
+        if test == "sod":
+            sc = example_module("sod", "sod_compare")
+            (lr, lv, lp), n = sc.l1_errors(sc.read_dump(dump), t)
+            res.update(L1_rho=lr, L1_v=lv, L1_P=lp, n_L1=n)
+        else:
+            sa = example_module("sedov", "sedov_analysis")
+            a, prof = sa.analyse(dump, t)
+            for k in ("R_sim", "r_peak", "err_peak", "r_half", "err_half", "rho_peak", "rho_peak_exact",
+                      "L1_rho", "xi0", "dr"):
+                res[k] = float(a[k])
+            res["profile"] = {"rc": [float(x) for x in prof["rc"]], "rb": [float(x) for x in prof["rb"]]}
+    except Exception as e:          # never lose the run: report the analysis failure
+        res["status"] = "FAILED"
+        res["why"] = "analysis: %s: %s" % (type(e).__name__, e)
 
 
 def same_cmd(prev, cmd, rundir):
@@ -491,8 +671,21 @@ def mem_total():
 
 
 def est_mem(run):
-    """Bytes one run needs, from the logs here: about 8 kB per particle at 64 neighbours."""
+    """Bytes one run needs, from the logs here: about 8 kB per particle at 64 neighbours (Sod:
+    5 kB; Sedov: its cutoff grows to 2.6-3.9 mean-density supports, so the neighbour lists hold
+    thousands of candidates a particle: 17 kB per particle at N = 16, allowed 60 kB)."""
+    if run.test == "sedov":
+        return 6.0e4 * run.npart() + 2.0e8
     return 8.0e3 * run.npart() * max(1.0, float(run.params.get("nngb", 64)) / 64.0) + 2.0e8
+
+
+def headline(res):
+    """The one error figure printed per finished run."""
+    if res.get("test") in ("sod", "sedov"):
+        return "L1_rho", res.get("L1_rho")
+    if res.get("test") == "hydrostatic":
+        return "max|v|/cs", res.get("mach_max")
+    return "L1", res.get("L1")
 
 
 def run_all(runs, args, rundir):
@@ -570,8 +763,9 @@ def run_all(runs, args, rundir):
                 res = {"tag": tag, "status": "FAILED", "why": "runner: %r" % e}
             results[tag] = res
             count += 1
-            print("  [%3d] %-62s %-6s L1=%-12s wall=%6.1fs  (t=%5.0fs)%s" % (
-                count, tag, res["status"], "%.4e" % res["L1"] if finite(res.get("L1")) else "-",
+            key, val = headline(res)
+            print("  [%3d] %-62s %-6s %s=%-12s wall=%6.1fs  (t=%5.0fs)%s" % (
+                count, tag, res["status"], key, "%.4e" % val if finite(val) else "-",
                 res.get("wall", float("nan")), time.monotonic() - t_start,
                 " reused" if res.get("reused") else (" " + res.get("why", ""))
                 if res["status"] != "ok" else ""), flush=True)
@@ -787,7 +981,7 @@ class Report:
         self.w("# SPH-HYPDIFF error-versus-runtime report (%s mode)" % self.args.mode)
         self.w()
         self.w("Generated by `/usr/bin/python3 tools/report/report.py --mode %s`; every number and "
-               "figure below comes from the runs of that invocation (tests.md §1-3, §7)." % self.args.mode)
+               "figure below comes from the runs of that invocation (tests.md §1-3, §5, §7)." % self.args.mode)
         self.w()
         self.w("| item | value |")
         self.w("|---|---|")
@@ -837,15 +1031,21 @@ class Report:
             self.w()
         if self.args.mode == "issue":
             self.w("Issue mode: the quick set plus ring N = 128 for all four variants (with the parabolic "
-                   "baseline at N = 128, as in quick) and slab res = 32 for every variant and orientation, "
-                   "so that every variant of the slab and the ring has at least three resolutions.")
+                   "baseline at N = 128, as in quick), slab res = 32 for every variant and orientation and "
+                   "Sod nx = 128 for every variant, so that every variant of the slab, the ring and the Sod "
+                   "tube has at least three resolutions.")
             self.w()
-        self.w("Wall time in the tables is LAMMPS' `Loop time` of the timed run (the diffusion steps "
-               "only; set-up, glass replication and the dump are excluded; the whole-process wall time "
-               "is in results.json/csv as `wall`). With %d runs at a time on a shared machine the "
-               "timings include contention for cores and memory bandwidth. L1, L2, Linf are plain "
-               "particle averages of |u - exact| (compute hypdiff/error). `us/(particle step)` = "
-               "wall / (particles x steps) in microseconds." % self.args.jobs)
+        self.w("Wall time in the tables is LAMMPS' `Loop time` of the timed run (the diffusion or hydro "
+               "steps only; set-up, glass replication and the dump are excluded; the hydro tests that run in "
+               "segments, Sedov's cutoff stages and the hydrostatic atmosphere's reports, give the sum over "
+               "the segments; the whole-process wall time is in results.json/csv as `wall`). With %d runs at "
+               "a time on a shared machine the timings include contention for cores and memory bandwidth. "
+               "`us/(particle step)` = wall / (particles x steps) in microseconds.%s%s" % (
+                   self.args.jobs,
+                   " For the diffusion tests L1, L2, Linf are plain particle averages of |u - exact| "
+                   "(compute hypdiff/error)." if any(t in DIFF_TESTS for t in self.args.only) else "",
+                   " The hydro tests' errors are computed from their final dumps by the examples' analysis "
+                   "scripts (see each section)." if any(t in HYDRO_TESTS for t in self.args.only) else ""))
         self.w()
 
     @staticmethod
@@ -1648,6 +1848,386 @@ class Report:
         else:
             plt.close(fig)
 
+    # hydro: shared pieces ---------------------------------------------------------------------------
+    def gtable(self, lead_names, rows, cols):
+        """A table with the given columns only: rows = (lead values, result), cols = (key, name,
+        format); key 'us_pps' is wall / (particles x steps) in us."""
+        names = list(lead_names) + [c[1] for c in cols]
+        self.w("| " + " | ".join(names) + " |")
+        self.w("|" + "---|" * len(names))
+        for lead, r in rows:
+            if not self.ok(r):
+                why = (r or {}).get("why", "not run")
+                vals = ["FAILED (%s)" % why.replace("|", "/")[:80]] + [""] * (len(cols) - 1)
+            else:
+                vals = []
+                for key, _, f in cols:
+                    if key == "us_pps":
+                        v = 1e6 * r["loop_time"] / (r["particles"] * r["steps"]) if r.get("steps") else None
+                    else:
+                        v = r.get(key)
+                    vals.append("%d" % v if f == "%d" and finite(v) else fmt(v, f))
+            self.w("| " + " | ".join(list(lead) + vals) + " |")
+        self.w()
+
+    # Sod ------------------------------------------------------------------------------------------
+    def sod(self):
+        rs = self.sel("sod")
+        if not rs:
+            return
+        import numpy as np
+        plt = self.plt
+        d = input_defaults("sod")
+        nx_all = sorted({int(r["params"]["nx"]) for r in rs})
+        self.w("## 4. Sod shock tube")
+        self.w()
+        self.w("`examples/sod/in.sod` (README there; tests.md §5): the Sod Riemann problem, rho = 1, P = 1 "
+               "for x < 0 and rho = 0.125, P = 0.1 for 0 < x < 1, v = 0, gamma = 1.4, on a uniform glass of "
+               "16 x 16 x nx particles (spacing 2/nx, periodic; the density jump is made with the particle "
+               "masses), `pair_style hypdiff/hydro` with %s neighbours, courant %s, the adaptive KDK step of "
+               "`fix hypdiff/fluid`; nx = %s here. The run stops at the first step with time >= tend = %s and "
+               "the exact solution (examples/sod/sod_exact.py) is taken at that time (`t_end`, from "
+               "`<tag>.time`). L1 of rho, v_x and P = (gamma - 1) rho u: particle means of |q - q_exact(x)| "
+               "over |x| < 0.5 (`sod_compare.l1_errors`; the waves of the mirrored tube at x = +-1 stay "
+               "outside). Energy drift: the RESULT line's relative change of sum m (v^2/2 + u); momentum: "
+               "sum m v_x at the end (0 at the start). Wall time: `Loop time` of the timed run."
+               % (d.get("nngb"), d.get("courant"), ", ".join(map(str, nx_all)), d.get("tend")))
+        self.w()
+        cols = [("particles", "particles", "%d"), ("steps", "steps", "%d"), ("t_end", "t_end", "%.4f"),
+                ("loop_time", "wall (s)", "%.2f"), ("us_pps", "us/(particle step)", "%.2f"),
+                ("L1_rho", "L1 rho", "%.3e"), ("L1_v", "L1 v", "%.3e"), ("L1_P", "L1 P", "%.3e"),
+                ("dE_rel", "energy drift", "%.2e"), ("momentum_x", "momentum x", "%.1e")]
+        rows = []
+
+        def one(g, rc, nx):
+            return self.one("sod", gradient=g, recon=rc, nx=nx)
+
+        for g, rc in VARIANTS:
+            for nx in nx_all:
+                r = one(g, rc, nx)
+                if r is not None:
+                    rows.append(([vlabel(g, rc), str(nx)], r))
+        self.gtable(["variant", "nx"], rows, cols)
+        # slopes
+        qs = (("L1_rho", "rho"), ("L1_v", "v"), ("L1_P", "P"))
+        slopes = {}
+        self.w("Convergence (L1 ~ nx^-p; p by least squares in log-log over all nx of a variant, and between "
+               "its two largest nx):")
+        self.w()
+        self.w("| variant | nx values | p rho | p v | p P | p rho, last two nx |")
+        self.w("|---|---|---|---|---|---|")
+        for g, rc in VARIANTS:
+            ok = sorted([r for r in self.sel("sod", gradient=g, recon=rc) if self.ok(r)],
+                        key=lambda r: int(r["params"]["nx"]))
+            if not self.sel("sod", gradient=g, recon=rc):
+                continue
+            nxs = [int(r["params"]["nx"]) for r in ok]
+            ps = [fit_slope(nxs, [r[k] for r in ok]) for k, _ in qs]
+            p2 = fit_slope(nxs[-2:], [r["L1_rho"] for r in ok[-2:]])
+            slopes[(g, rc)] = ps
+            self.w("| %s | %s | %s | %s | %s | %s |" % (vlabel(g, rc), ", ".join(map(str, nxs)) or "-",
+                                                      fmt(ps[0], "%.2f"), fmt(ps[1], "%.2f"),
+                                                      fmt(ps[2], "%.2f"), fmt(p2, "%.2f")))
+        self.w()
+        # findings
+        facts = []
+        full = [nx for nx in nx_all if all(self.ok(one(g, rc, nx)) for g, rc in VARIANTS)]
+        if full:
+            nx = full[-1]
+            for k, name in qs:
+                vals = {(g, rc): one(g, rc, nx)[k] for g, rc in VARIANTS}
+                b = min(vals, key=vals.get)
+                facts.append("- nx = %d (largest nx with all four variants): smallest L1 of %s is %s (%.3e; "
+                             "largest %s, %.3e)." % (nx, name, vlabel(*b), vals[b],
+                                                     vlabel(*max(vals, key=vals.get)), max(vals.values())))
+            for g in ("sph", "lesph"):
+                a, b = one(g, "no", nx), one(g, "yes", nx)
+                facts.append("- nx = %d, %s: reconstruction changes L1 rho by %+.1f %%, L1 v by %+.1f %%, L1 P by "
+                             "%+.1f %%." % (nx, vlabel(g, "no"), 100 * (b["L1_rho"] / a["L1_rho"] - 1),
+                                            100 * (b["L1_v"] / a["L1_v"] - 1), 100 * (b["L1_P"] / a["L1_P"] - 1)))
+        for (g, rc), ps in slopes.items():
+            if ps[0] is not None:
+                facts.append("- %s: p = %.2f (rho), %s (v), %s (P)." % (vlabel(g, rc), ps[0], fmt(ps[1], "%.2f"),
+                                                                     fmt(ps[2], "%.2f")))
+        good = [r for r in rs if self.ok(r)]
+        if good:
+            facts.append("- Largest |energy drift| %.2e, largest |momentum x| %.1e over %d run(s)." % (
+                max(abs(r["dE_rel"]) for r in good), max(abs(r.get("momentum_x", 0.0)) for r in good), len(good)))
+        if facts:
+            self.w("Observations (computed from the tables; the example's README expects L1 ~ nx^-0.6 to "
+                   "nx^-0.8, below first order because of the smeared shock and contact):")
+            self.w()
+            self.md.extend(facts)
+            self.w()
+        # L1 against nx
+        fig, axs = plt.subplots(1, 3, figsize=(15, 4.2), constrained_layout=True)
+        drawn = False
+        for (k, name), ax in zip(qs, axs):
+            for (g, rc), st in zip(VARIANTS, ("o--", "o-", "s--", "s-")):
+                ok = sorted([r for r in self.sel("sod", gradient=g, recon=rc) if self.ok(r)],
+                            key=lambda r: int(r["params"]["nx"]))
+                if not ok:
+                    continue
+                drawn = True
+                nxs = [int(r["params"]["nx"]) for r in ok]
+                p = fit_slope(nxs, [r[k] for r in ok])
+                ax.loglog(nxs, [r[k] for r in ok], st,
+                          label="%s%s" % (vlabel(g, rc), "" if p is None else " (p=%.2f)" % p))
+            ax.set_xscale("log", base=2)
+            ax.set_xticks(nx_all)
+            ax.set_xticklabels([str(k) for k in nx_all])
+            ax.set_xlabel("nx (particles along x in [-1, 1])")
+            ax.set_ylabel("L1 %s (|x| < 0.5)" % name)
+            ax.set_title("Sod: L1 %s vs nx" % name)
+            ax.grid(True, which="both", alpha=0.3)
+            legend(ax, fontsize=8)
+        if drawn:
+            self.w("![sod convergence](%s)" % self.savefig(fig, "sod_convergence.png"))
+            self.w()
+        else:
+            plt.close(fig)
+        # profiles at each variant's finest nx
+        ps_mod = example_module("sod", "plot_sod")
+        fig, axs = plt.subplots(3, 1, figsize=(9, 10), sharex=True, constrained_layout=True)
+        have, t_ex = [], None
+        for (g, rc), col in zip(VARIANTS, ("C0", "C1", "C2", "C3")):
+            ok = sorted([r for r in self.sel("sod", gradient=g, recon=rc) if self.ok(r) and r.get("dump")
+                         and os.path.exists(r["dump"])], key=lambda r: int(r["params"]["nx"]))
+            if not ok:
+                continue
+            r = ok[-1]
+            dd, _ = ps_mod.read_dump(r["dump"])
+            nx = int(r["params"]["nx"])
+            x = dd["x"]
+            sel = np.abs(x) < 0.5
+            q = (dd["d_rho"][sel], dd["vx"][sel], 0.4 * dd["d_rho"][sel] * dd["d_u"][sel])
+            edges = np.linspace(-0.5, 0.5, nx // 2 + 1)          # one spacing (2/nx) per bin
+            mid = 0.5 * (edges[1:] + edges[:-1])
+            for c, ax in enumerate(axs):
+                ax.plot(mid, ps_mod.binned_mean(x[sel], q[c], edges), color=col, lw=1.2, drawstyle="steps-mid",
+                        label="%s, nx = %d (t = %.4f)" % (vlabel(g, rc), nx, r["t_end"]))
+            have.append(nx)
+            if t_ex is None or (g, rc) == BEST:
+                t_ex = r["t_end"]
+        if have:
+            xf = np.linspace(-0.5, 0.5, 1001)
+            ex = ps_mod.exact(xf, t_ex, 1.4)
+            for c, (ax, name) in enumerate(zip(axs, ("density", "velocity v_x", "pressure"))):
+                ax.plot(xf, ex[c], "k-", lw=1, label="exact, t = %.4f" % t_ex)
+                ax.set_ylabel(name)
+                ax.grid(alpha=0.3)
+            axs[0].legend(fontsize=7)
+            axs[-1].set_xlabel("x")
+            axs[0].set_title("Sod: profiles at each variant's largest nx (means over y, z in slices one "
+                             "spacing wide)", fontsize=9)
+            self.w("Profiles (slice means over y and z, one particle spacing wide) at each variant's largest nx, "
+                   "with the exact solution at the LESPH + recon run's end time:")
+            self.w()
+            self.w("![sod profiles](%s)" % self.savefig(fig, "sod_profiles.png"))
+            self.w()
+        else:
+            plt.close(fig)
+
+    # Sedov ----------------------------------------------------------------------------------------
+    def sedov(self):
+        rs = self.sel("sedov")
+        if not rs:
+            return
+        import numpy as np
+        plt = self.plt
+        d = input_defaults("sedov")
+        Ns = sorted({int(r["params"]["N"]) for r in rs})
+        self.w("## 5. Sedov-Taylor blast")
+        self.w()
+        self.w("`examples/sedov/in.sedov` (README there; tests.md §5): unit periodic box of N^3 glass particles, "
+               "rho0 = 1, v = 0, gamma = 5/3, background u = %s, blast energy E = %s deposited at the centre with "
+               "kernel weights (`inject %s`) within r_inj (default %s h0 = one mean-density support, 0.155 at "
+               "N = 16; the N = 32 runs use the fixed `rinj_abs %s`, the same radius, since 2 h0 at N = 32 "
+               "costs >= 8 min a run); %s neighbours, courant %s, tend = %s (similarity radius R = 0.348; the "
+               "run stops at the first step with time >= tend and the analysis uses that time). The neighbour "
+               "cutoff grows in stages as the centre empties (`stages`, final `cutoff factor` in mean-density "
+               "supports). Analysis: `examples/sedov/sedov_analysis.py` (`analyse`): the particles' density "
+               "binned in r (dr = 0.01); **r_peak** = radius of the binned density maximum (parabola through "
+               "the top three bins), **r_half** = outwards from the peak, where the binned density falls to "
+               "(rho0 + rho_peak)/2 (the middle of the smoothed jump); errors (r - R)/R against R(t) = xi0 "
+               "(E t^2/rho0)^(1/5), xi0 = 1.15167; L1_rho = particle mean of |rho - rho_exact(r)| over r < 0.5 "
+               "(similarity profile; exact peak density 4). Wall time: the sum of the stages' `Loop time`."
+               % (d.get("ubg"), d.get("E"), d.get("inject"), d.get("rinj"), SEDOV_RINJ_ABS, d.get("nngb"),
+                  d.get("courant"), d.get("tend")))
+        self.w()
+        cols = [("particles", "particles", "%d"), ("steps", "steps", "%d"), ("stages", "stages", "%d"),
+                ("cutoff_factor", "cutoff factor", "%.2f"), ("loop_time", "wall (s)", "%.2f"),
+                ("us_pps", "us/(particle step)", "%.1f"), ("R_sim", "R(t)", "%.4f"),
+                ("err_peak", "err r_peak", "%+.3f"), ("err_half", "err r_half", "%+.3f"),
+                ("rho_peak", "rho_peak (exact 4)", "%.3f"), ("L1_rho", "L1 rho", "%.3e"),
+                ("dE_rel", "energy drift", "%.2e"), ("momentum", "abs(momentum)", "%.1e")]
+        rows = []
+        for N in Ns:
+            for g, rc in SEDOV_VARIANTS + [v for v in VARIANTS if v not in SEDOV_VARIANTS]:
+                for r in self.sel("sedov", N=N, gradient=g, recon=rc):
+                    rinj = r["params"].get("rinj_abs", "%s h0" % d.get("rinj"))
+                    rows.append(([vlabel(g, rc), str(N), rinj, r["params"].get("tend", d.get("tend"))], r))
+        self.gtable(["variant", "N", "r_inj", "tend"], rows, cols)
+        facts = []
+        for N in Ns:
+            ok = [r for r in self.sel("sedov", N=N) if self.ok(r)]
+            if len(ok) > 1:
+                b = min(ok, key=lambda r: abs(r["err_half"]) if finite(r["err_half"]) else 1e9)
+                c = min(ok, key=lambda r: r["L1_rho"])
+                facts.append("- N = %d: smallest |err r_half| %s (%+.1f %%), smallest L1 rho %s (%.3e); r_peak "
+                             "errors %s." % (N, vlabel(b["params"]["gradient"], b["params"]["recon"]),
+                                             100 * b["err_half"], vlabel(c["params"]["gradient"],
+                                                                          c["params"]["recon"]), c["L1_rho"],
+                                             ", ".join("%s %+.1f %%" % (vlabel(r["params"]["gradient"],
+                                                                             r["params"]["recon"]),
+                                                                      100 * r["err_peak"]) for r in ok)))
+        for g, rc in SEDOV_VARIANTS:
+            ok = sorted([r for r in self.sel("sedov", gradient=g, recon=rc) if self.ok(r)],
+                        key=lambda r: int(r["params"]["N"]))
+            if len(ok) > 1:
+                facts.append("- %s, N = %s: peak density %s, L1 rho %s, err r_half %s." % (
+                    vlabel(g, rc), " -> ".join(r["params"]["N"] for r in ok),
+                    " -> ".join("%.2f" % r["rho_peak"] for r in ok),
+                    " -> ".join("%.3f" % r["L1_rho"] for r in ok),
+                    " -> ".join("%+.1f %%" % (100 * r["err_half"]) for r in ok)))
+        good = [r for r in rs if self.ok(r)]
+        if good:
+            facts.append("- Largest |energy drift| %.2e (the KDK truncation error of the first steps, second "
+                         "order in dt per the example's README), largest |momentum| %.1e over %d run(s)." % (
+                             max(abs(r["dE_rel"]) for r in good), max(abs(r.get("momentum", 0.0)) for r in good),
+                             len(good)))
+        if facts:
+            self.w("Observations (computed from the table):")
+            self.w()
+            self.md.extend(facts)
+            self.w()
+        # binned density profiles against the similarity solution
+        withprof = [r for r in good if r.get("profile")]
+        if withprof:
+            sa = example_module("sedov", "sedov_analysis")
+            _, lam, G, _, _ = sa.sedov_profile(5.0 / 3.0)
+            fig, axs = plt.subplots(1, len(Ns), figsize=(6.5 * len(Ns), 4.3), constrained_layout=True,
+                                    squeeze=False)
+            for N, ax in zip(Ns, axs[0]):
+                R = None
+                for (g, rc), col in zip(SEDOV_VARIANTS, ("C0", "C2", "C3")):
+                    for r in self.sel("sedov", N=N, gradient=g, recon=rc):
+                        if not (self.ok(r) and r.get("profile")):
+                            continue
+                        ax.plot(r["profile"]["rc"], r["profile"]["rb"], "-", color=col, lw=1.3,
+                                label="%s (r_half %+.1f %%)" % (vlabel(g, rc), 100 * r["err_half"]))
+                        ax.axvline(r["r_half"], color=col, ls="--", lw=0.8)
+                        R = r["R_sim"]
+                if R is not None:
+                    ax.plot(np.concatenate([lam, [1.0, max(1.6, 0.5 / R)]]) * R, np.concatenate([G, [1.0, 1.0]]),
+                            "k-", lw=1,
+                            label="similarity solution, R = %.4f" % R)
+                    ax.axvline(R, color="k", ls=":", lw=1)
+                ax.set_xlim(0, 0.5)
+                ax.set_xlabel("r")
+                ax.set_ylabel("binned density (dr = 0.01)")
+                ax.set_title("Sedov, N = %d (dashed: r_half)" % N)
+                ax.grid(alpha=0.3)
+                legend(ax, fontsize=7, loc="upper left")
+            self.w("![sedov profiles](%s)" % self.savefig(fig, "sedov_profiles.png"))
+            self.w()
+
+    # hydrostatic atmosphere ------------------------------------------------------------------------
+    def hydrostatic(self):
+        rs = self.sel("hydrostatic")
+        if not rs:
+            return
+        plt = self.plt
+        d = input_defaults("hydrostatic")
+        self.w("## 6. Hydrostatic atmosphere")
+        self.w()
+        self.w("`examples/hydrostatic/in.hydrostatic` (README there; tests.md §5, the MTI background of §4 "
+               "without a seed): two mirror-image stratified boxes about a frozen layer at z = 0 (gravity g = 1 "
+               "towards it; isothermal below |z| = L/2, the unstable layer T = 1 - zeta/3 up to 3L/2, isothermal "
+               "above; L = 0.1, nx particles along x, 9 along y, 4 nx along z, density by particle mass), "
+               "gamma = 5/3, `pair_style hypdiff/hydro` with %s neighbours, courant %s, tend = %s (5 buoyancy "
+               "times t_buoy = sqrt(3); runs with another tend say so in the table). It should stay at rest: the table gives max |v|/c_s over the fluid "
+               "(c_s per particle) at each t_buoy as the input's HIST lines report it, the relative drift of the "
+               "total energy (kinetic + thermal + potential), max |du|/u against the initial profile, and with "
+               "conduction (`conduct 1`: fix hypdiff/diffusion on u, kappa_par = %s along x) the temperature "
+               "contrast across the band over its initial value (dTband: 1 while the profile holds). Wall "
+               "time: the sum of the segments' `Loop time`."
+               % (d.get("nngb"), d.get("courant"), d.get("tend"), d.get("kappa")))
+        self.w()
+        cols = [("particles", "particles", "%d"), ("fluid", "fluid", "%d"), ("steps", "steps", "%d"),
+                ("loop_time", "wall (s)", "%.2f"), ("us_pps", "us/(particle step)", "%.2f"),
+                ("mach_max", "max abs(v)/c_s at the end", "%.3e"), ("dE_rel", "energy drift", "%.2e"),
+                ("ie_change", "thermal energy change", "%.2e"), ("dumax", "max abs(du)/u", "%.2e"),
+                ("dTband", "dTband", "%.4f")]
+        rows = []
+        order = sorted(rs, key=lambda r: (int(r["params"]["nx"]), r["params"]["conduct"],
+                                          VARIANTS.index((r["params"]["gradient"], r["params"]["recon"]))))
+        for r in order:
+            p = r["params"]
+            rows.append(([vlabel(p["gradient"], p["recon"]), "yes" if p["conduct"] == "1" else "no", p["nx"],
+                          p.get("tend", d.get("tend"))], r))
+        self.gtable(["variant", "conduction", "nx", "tend"], rows, cols)
+        # max |v|/c_s against time
+        ks = sorted({int(h["k"]) for r in rs if self.ok(r) for h in r.get("hist", []) if "k" in h})
+        if ks:
+            self.w("max |v|/c_s against time (HIST lines; t in units of t_buoy, the first step at or after "
+                   "each multiple):")
+            self.w()
+            self.w("| variant | conduction | nx | " + " | ".join("t = %d t_buoy" % k for k in ks) + " |")
+            self.w("|" + "---|" * (3 + len(ks)))
+            for lead, r in rows:
+                if not self.ok(r):
+                    self.w("| %s | FAILED |" % " | ".join(lead[:3]) + " |" * len(ks))
+                    continue
+                byk = {int(h["k"]): h for h in r.get("hist", []) if "k" in h}
+                self.w("| %s | %s |" % (" | ".join(lead[:3]), " | ".join(
+                    fmt(byk[k].get("mach"), "%.3e") if k in byk else "-" for k in ks)))
+            self.w()
+        good = [r for r in rs if self.ok(r)]
+        facts = []
+        if good:
+            hi = max(good, key=lambda r: r["mach_max"])
+            lo = min(good, key=lambda r: r["mach_max"])
+            facts.append("- max |v|/c_s at the end: %.2e (%s) to %.2e (%s); largest |energy drift| %.2e." % (
+                lo["mach_max"], vlabel(lo["params"]["gradient"], lo["params"]["recon"]) +
+                (" + conduction" if lo["params"]["conduct"] == "1" else ""), hi["mach_max"],
+                vlabel(hi["params"]["gradient"], hi["params"]["recon"]) +
+                (" + conduction" if hi["params"]["conduct"] == "1" else ""),
+                max(abs(r["dE_rel"]) for r in good)))
+            for r in good:
+                m = [h["mach"] for h in r.get("hist", []) if "k" in h and finite(h.get("mach"))]
+                if len(m) >= 3:
+                    facts.append("- %s%s, nx = %s: max |v|/c_s %s over t = 1..%d t_buoy (%s)." % (
+                        vlabel(r["params"]["gradient"], r["params"]["recon"]),
+                        " + conduction" if r["params"]["conduct"] == "1" else "", r["params"]["nx"],
+                        "between %.2e and %.2e" % (min(m), max(m)), len(m),
+                        "bounded: the last value is within 1.5x the first" if m[-1] <= 1.5 * m[0]
+                        else "growing: the last is %.1fx the first" % (m[-1] / m[0])))
+        if facts:
+            self.w("Observations (computed from the tables):")
+            self.w()
+            self.md.extend(facts)
+            self.w()
+        fig, ax = plt.subplots(figsize=(7, 4.3), constrained_layout=True)
+        drawn = False
+        for lead, r in rows:
+            h = [h for h in r.get("hist", []) if "k" in h and finite(h.get("mach"))] if self.ok(r) else []
+            if not h:
+                continue
+            drawn = True
+            ax.semilogy([x["t/tbuoy"] for x in h], [x["mach"] for x in h], "o-",
+                        label="%s%s, nx = %s" % (lead[0], " + conduction" if lead[1] == "yes" else "", lead[2]))
+        if drawn:
+            ax.set_xlabel("t / t_buoy")
+            ax.set_ylabel("max |v| / c_s (fluid)")
+            ax.set_title("hydrostatic atmosphere: velocity noise")
+            ax.grid(True, which="both", alpha=0.3)
+            legend(ax, fontsize=8)
+            self.w("![hydrostatic velocity noise](%s)" % self.savefig(fig, "hydrostatic_mach.png"))
+            self.w()
+        else:
+            plt.close(fig)
+
     def failures(self):
         bad = [r for r in self.R if r.get("status") != "ok"]
         if bad:
@@ -1678,7 +2258,11 @@ def write_raw(results, outdir):
         json.dump(keep, f, indent=1, sort_keys=True, default=str)
     pkeys = sorted({k for r in results for k in r.get("params", {})})
     rkeys = ["particles", "steps", "dt", "loop_time", "wall", "L1", "L2", "Linf", "energy",
-             "dE_rel", "umin", "umax", "outside", "sigma_perp", "lmp_id", "start"]
+             "dE_rel", "umin", "umax", "outside", "sigma_perp",
+             # hydro: Sod, Sedov, hydrostatic atmosphere
+             "time", "t_end", "L1_rho", "L1_v", "L1_P", "momentum_x", "momentum", "R_sim", "r_peak",
+             "err_peak", "r_half", "err_half", "rho_peak", "stages", "cutoff_factor", "max_h_over_h0",
+             "fluid", "mach_max", "Ekin", "ie_change", "dumax", "dTband", "lmp_id", "start"]
     with open(os.path.join(outdir, "results.csv"), "w", newline="") as f:
         wr = csv.writer(f)
         wr.writerow(["test", "tag", "status", "scan"] + pkeys + rkeys + ["us_per_particle_step", "why"])
@@ -1696,7 +2280,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--mode", choices=["quick", "full", "smoke", "issue"], default="quick")
     ap.add_argument("--smoke", action="store_true", help="same as --mode smoke")
-    ap.add_argument("--only", default="slab,ring,pulse", help="comma list of slab,ring,pulse")
+    ap.add_argument("--only", default=",".join(TESTS),
+                    help="comma list of %s; 'hydro' = sod,sedov,hydrostatic, 'diffusion' = slab,ring,pulse"
+                    % ",".join(TESTS))
     ap.add_argument("--jobs", type=int, default=2, help="concurrent LAMMPS processes (default 2)")
     ap.add_argument("--lmp", default=os.path.join(REPO, "build", "lmp"))
     ap.add_argument("--out", default=None,
@@ -1717,10 +2303,19 @@ def main():
     args = ap.parse_args()
     if args.smoke:
         args.mode = "smoke"
-    args.only = [t.strip() for t in args.only.split(",") if t.strip()]
-    for t in args.only:
-        if t not in TESTS:
+    only = []
+    for t in (t.strip() for t in args.only.split(",")):
+        if not t:
+            continue
+        if t not in TESTS and t not in GROUPS:
             ap.error("unknown test %s" % t)
+        for u in GROUPS.get(t, (t,)):
+            if u not in only:
+                only.append(u)
+    args.only = [t for t in TESTS if t in only]
+    if "hydrostatic" in args.only and not hydrostatic_ready():
+        print("note: examples/hydrostatic has no in.hydrostatic or README.md yet; its runs are left out")
+        args.only.remove("hydrostatic")
     if args.timeout is None:
         args.timeout = 0 if args.mode == "full" else 1500
     args.lmp = os.path.abspath(args.lmp)
@@ -1740,7 +2335,7 @@ def main():
         uniq.append(r)
     runs = uniq
     if args.max_N > 0:
-        runs = [r for r in runs if r.test == "slab" or int(r.params["N"]) <= args.max_N]
+        runs = [r for r in runs if r.test not in ("ring", "pulse") or int(r.params["N"]) <= args.max_N]
 
     if args.dry_run:
         tot = 0.0
@@ -1774,7 +2369,7 @@ def main():
     write_raw(results, args.out)
     rep = Report(results, S, args, args.out)
     body_start = len(rep.md)
-    for section in (rep.slab, rep.ring, rep.pulse):
+    for section in (rep.slab, rep.ring, rep.pulse, rep.sod, rep.sedov, rep.hydrostatic):
         try:
             section()
         except Exception as e:      # an analysis/plot bug must not lose the raw results or the rest
