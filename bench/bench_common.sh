@@ -41,3 +41,5 @@ machine_header() {
   echo "Date $(date -u +%Y-%m-%d), commit $(git -C "$ROOT" rev-parse --short HEAD), $(nproc) cores"
   echo "($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')), load before/after: $LOAD_BEFORE / $LOAD_AFTER."
 }
+# the committed logs name no machine paths: the checkout becomes <repo>
+scrub_logs() { sed -i "s|$ROOT|<repo>|g" "$LOGS"/*.log; }

@@ -95,7 +95,7 @@ CPU="$(awk -F': ' '/^model name/ {print $2; exit}' /proc/cpuinfo)"
   echo "- date: $(date -u '+%Y-%m-%d %H:%M:%S UTC')"
   echo "- machine: $(nproc) cores (nproc), CPU: ${CPU:-unknown}; load average before/after: $LOAD_BEFORE / $LOAD_AFTER"
   echo "- LAMMPS: $("$LMP" -h | awk -F' - ' '/^Large-scale/ {print $2; exit}'), $("$LMP" -h | awk '/^Compiler:/ {sub(/^Compiler: /, ""); print; exit}')$(cd "$ROOT" && git rev-parse --short HEAD 2>/dev/null | sed 's/^/, project commit /')"
-  echo "- command: \`$CMDLINE\` (LMP=$LMP, binary md5 $(md5sum < "$LMP" | cut -c1-12), modified $(date -u -r "$LMP" '+%Y-%m-%d %H:%M UTC'))"
+  echo "- command: \`$CMDLINE\` (LMP=${LMP/#$ROOT/<repo>}, binary md5 $(md5sum < "$LMP" | cut -c1-12), modified $(date -u -r "$LMP" '+%Y-%m-%d %H:%M UTC'))"
   echo "- particles: $NATOMS (glass_16.data replicated ${REP}x${REP}x${REP}); position checksum (md5 of id-sorted dumps, all runs): $REF_SUM, $CHECK"
   echo "- ours: \`pair_style hypdiff kernel wendland/c4 neighbors 64 gradient lesph|sph\`, fix hypdiff/fluid static no (cutoff auto, factor 1.3); rhosum: \`pair_style sph/rhosum 1\`, \`pair_coeff * * $H\` (H = (3*64/(4 pi n))^(1/3)); skin 0.3, no rebuilds during the timed run"
   echo "- times are wall-clock; us/particle-step = time / (particles x steps); Pair = avg over ranks of the Pair row of the timing breakdown; Loop = \"Loop time of\""
@@ -127,5 +127,6 @@ CPU="$(awk -F': ' '/^model name/ {print $2; exit}' /proc/cpuinfo)"
   echo "Logs: bench/results/logs_density/. Inputs: bench/inputs/hypdiff_density.in, bench/inputs/sph_rhosum.in."
 } > "$RESULTS/density_vs_rhosum.md"
 
+sed -i "s|$ROOT|<repo>|g" "$LOGS"/*.log    # no machine paths in the committed logs
 cat "$RESULTS/density_vs_rhosum.md"
 [ "$CHECK" = "identical" ] || { echo "bench_density: positions differ between runs" >&2; exit 2; }

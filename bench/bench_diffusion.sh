@@ -44,4 +44,5 @@ OUT="$RESULTS/diffusion_vs_heatconduction.md"
     echo "| sph/heatconduction | $np | $hc | 1 |"
   done
 } > "$OUT"
+scrub_logs
 cat "$OUT"

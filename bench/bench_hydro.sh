@@ -47,4 +47,5 @@ OUT="$RESULTS/hydro_vs_idealgas.md"
     echo "| sph/rhosum + sph/idealgas | $np | $hc | 1 |"
   done
 } > "$OUT"
+scrub_logs
 cat "$OUT"

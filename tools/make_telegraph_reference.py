@@ -4,7 +4,7 @@ slab and ring solutions computed by the project's pure-python reference,
 shared/reference/telegraph_exact.py (imported by path), for unittest/test_exact.cpp.
 
 Usage:  python3 tools/make_telegraph_reference.py [--reference PATH] [--out PATH]
-(defaults: /work/shared/reference/telegraph_exact.py, unittest/data/telegraph_reference.txt next to
+(defaults: ../shared/reference/telegraph_exact.py beside the checkout, unittest/data/telegraph_reference.txt next to
 this script's tools/ folder). Takes ~1 minute (the reference uses 2000-interval Simpson sums).
 
 Points are chosen near, never on, the fronts x = +-vt (where the solution jumps) and at
@@ -16,7 +16,7 @@ import math
 import os
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-DEFAULT_REF = "/work/shared/reference/telegraph_exact.py"
+DEFAULT_REF = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "reference", "telegraph_exact.py")
 DEFAULT_OUT = os.path.join(HERE, "..", "unittest", "data", "telegraph_reference.txt")
 
 

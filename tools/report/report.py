@@ -2419,8 +2419,14 @@ def main():
         for f in os.listdir(dest):
             if f.endswith(".png") or f in ("README.md", "results.json", "results.csv"):
                 os.remove(os.path.join(dest, f))
-        for f in ["README.md", "results.json", "results.csv"] + rep.figs:
+        for f in rep.figs:
             shutil.copy(os.path.join(args.out, f), os.path.join(dest, f))
+        # the committed copy names no machine paths: the checkout becomes <repo>
+        for f in ["README.md", "results.json", "results.csv"]:
+            with open(os.path.join(args.out, f)) as src:
+                text = src.read().replace(REPO, "<repo>")
+            with open(os.path.join(dest, f), "w") as out:
+                out.write(text)
         print("published to %s" % dest)
     return 0
 
