@@ -293,7 +293,7 @@ void FixHypDiffDiffusion::init()
   // LESPH pair gradients need C_j of ghosts; an SPH run with the linear-exact reconstruction
   // gradient needs C_i computed although the operators do not use it
   if (lesph) pair->ghost_cmat_requested = true;
-  if (recon && recon_lesph) pair->correction_requested = true;
+  if (reconstructs() && recon_lesph) pair->correction_requested = true;
 
   int flag, cols;
   index_field = atom->find_custom(field_name.c_str(), flag, cols);
@@ -509,6 +509,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
   const int nlocal = atom->nlocal;
   const double a = effective_alpha();
   const bool need_cs = a > 0.0 && speed_rule != SpeedRule::SIGNAL;
+  const bool need_grad = reconstructs();
   tagint badcs = 0;
   double badu = 0.0;
   double dtmin = std::numeric_limits<double>::infinity();
@@ -530,7 +531,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
       const double du = u[j] - u[i];
       const double Vj = mass[j] / (volume_j ? rho[j] : rho[i]);
       const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
-      sum_grad.noalias() += (mass[j] / rho[j] * du * p->w_r) * rij;
+      if (need_grad) sum_grad.noalias() += (mass[j] / rho[j] * du * p->w_r) * rij;
       if (with_flux_target) {
         DiffusionTensor Dj;
         Dj.b = Vec3(dten[j][0], dten[j][1], dten[j][2]), Dj.kpar = dten[j][3], Dj.kperp = dten[j][4];
@@ -538,8 +539,10 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
         G.noalias() += (Vj * du) * pair_tensor_apply(Di, Dj, gf, pair_average);
       }
     }
-    const Vec3 gu = (recon_lesph ? unpack_symmetric(pair->cmat[i]) : Mat3::Identity()) * sum_grad;
-    grad_u[i][0] = gu(0), grad_u[i][1] = gu(1), grad_u[i][2] = gu(2);
+    if (need_grad) {
+      const Vec3 gu = (recon_lesph ? unpack_symmetric(pair->cmat[i]) : Mat3::Identity()) * sum_grad;
+      grad_u[i][0] = gu(0), grad_u[i][1] = gu(1), grad_u[i][2] = gu(2);
+    }
     if (with_flux_target) {
       G *= rho[i];
       gflux[i][0] = G(0), gflux[i][1] = G(1), gflux[i][2] = G(2);
@@ -692,7 +695,7 @@ void FixHypDiffDiffusion::post_force(int)
     pass_a(false);
   }
   comm_stage = COMM_PASS_B;
-  comm->forward_comm(this, 7);
+  comm->forward_comm(this, reconstructs() ? 7 : 4);
   pass_b();
 
   double *u = field();
@@ -814,7 +817,7 @@ int FixHypDiffDiffusion::pack_forward_comm(int n, int *list, double *buf, int, i
     for (int k = 0; k < n; ++k) {
       const int i = list[k];
       buf[m++] = F[i][0], buf[m++] = F[i][1], buf[m++] = F[i][2];
-      buf[m++] = grad_u[i][0], buf[m++] = grad_u[i][1], buf[m++] = grad_u[i][2];
+      if (reconstructs()) buf[m++] = grad_u[i][0], buf[m++] = grad_u[i][1], buf[m++] = grad_u[i][2];
       buf[m++] = vdiss[i];
     }
   } else if (comm_stage == COMM_FIELD) {
@@ -837,7 +840,7 @@ void FixHypDiffDiffusion::unpack_forward_comm(int n, int first, double *buf)
     double **F = flux();
     for (int i = first; i < last; ++i) {
       F[i][0] = buf[m++], F[i][1] = buf[m++], F[i][2] = buf[m++];
-      grad_u[i][0] = buf[m++], grad_u[i][1] = buf[m++], grad_u[i][2] = buf[m++];
+      if (reconstructs()) grad_u[i][0] = buf[m++], grad_u[i][1] = buf[m++], grad_u[i][2] = buf[m++];
       vdiss[i] = buf[m++];
     }
   } else if (comm_stage == COMM_FIELD) {

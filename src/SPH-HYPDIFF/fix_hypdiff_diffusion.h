@@ -140,6 +140,8 @@ class FixHypDiffDiffusion : public Fix {
   double *field() const;
   double **flux() const;
   double effective_alpha() const;
+  // grad u (Eqs 13-14) is needed only when the Eq. 11 jumps are reconstructed
+  bool reconstructs() const { return recon && effective_alpha() > 0.0; }
 };
 
 }    // namespace LAMMPS_NS
