@@ -29,6 +29,25 @@ TEST(HydroPair, MomentumAndEnergyConservedPerPair)
   }
 }
 
+TEST(HydroPair, BothSidesAtOnceMatchTheTwoHalves)
+{
+  // the half-list form must reproduce both full-list halves: f_i = m_i dv_i, -f_i = m_j dv_j
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double mi = 1 + 0.5 * U(gen), mj = 1 + 0.5 * U(gen), ri = 1 + 0.3 * U(gen), rj = 1 + 0.3 * U(gen);
+    const double Pi = 1 + 0.5 * U(gen), Pj = 1 + 0.5 * U(gen), visc = 0.5 + 0.5 * U(gen);
+    const Vec3 vij(U(gen), U(gen), U(gen)), gbar(U(gen), U(gen), U(gen));
+    const HydroPairResult a = hydro_pair(mj, ri, rj, Pi, Pj, vij, gbar, visc);
+    const HydroPairResult b = hydro_pair(mi, rj, ri, Pj, Pi, Vec3(-vij), Vec3(-gbar), visc);
+    const HydroPairBoth both = hydro_pair_both(mi, mj, ri, rj, Pi, Pj, vij, gbar, visc);
+    EXPECT_NEAR((both.f_i - mi * a.dv).norm(), 0.0, 1e-13);
+    EXPECT_NEAR((both.f_i + mj * b.dv).norm(), 0.0, 1e-13);
+    EXPECT_NEAR(both.du_i, a.du, 1e-13);
+    EXPECT_NEAR(both.du_j, b.du, 1e-13);
+  }
+}
+
 TEST(Viscosity, OnlyForApproachingPairsAndPositive)
 {
   EXPECT_EQ(av_mu(0.1, 0.3, 0.01), 0.0);    // receding

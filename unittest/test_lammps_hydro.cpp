@@ -3,6 +3,8 @@
 // step, a uniform state stays at rest, frozen particles, bad inputs.
 #include "atom.h"
 #include "fix.h"
+#include "force.h"
+#include "pair_hypdiff.h"
 #include "lmp_fixture.h"
 
 #include <gtest/gtest.h>
@@ -105,6 +107,69 @@ TEST(Hydro, FrozenParticlesNeitherMoveNorHeat)
   }
   EXPECT_GT(moved, 0);
   EXPECT_EQ(dmax, 0.0);
+}
+
+// a point blast on the test glass: the hot centre empties and its h grows past the first
+// cutoff; returns the final positions (by tag) and the cutoff reached
+namespace {
+struct BlastResult {
+  std::vector<double> x;
+  double cutoff0 = 0.0, cutoff = 0.0;
+};
+BlastResult run_blast(const std::string &cutoff_args, const std::vector<std::string> &extra = {})
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes",
+          "fix fl all hypdiff/fluid integrate yes"});
+  l.cmds(extra);
+  l.cmds({"pair_style hypdiff/hydro neighbors 64 gradient sph " + cutoff_args, "pair_coeff * *",
+          "variable u0 atom 1e-4+50*exp(-((x-5)^2+(y-5)^2+(z-5)^2)/2)", "set group all d_u v_u0",
+          "velocity all set 0 0 0", "run 0 post no"});
+  auto *pair = dynamic_cast<LAMMPS_NS::PairHypDiff *>(l.lmp->force->pair);
+  BlastResult res;
+  res.cutoff0 = pair->cutoff();
+  l.cmd("run 60 post no");
+  res.cutoff = pair->cutoff();
+  const int n = l.lmp->atom->nlocal;
+  res.x.assign(3 * n, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) res.x[3 * (l.lmp->atom->tag[i] - 1) + d] = l.lmp->atom->x[i][d];
+  return res;
+}
+}    // namespace
+
+TEST(Hydro, CutoffAutoGrowsDuringARun)
+{
+  const BlastResult grown = run_blast("cutoff auto 1.15");
+  EXPECT_GT(grown.cutoff, 1.3 * grown.cutoff0) << "the blast centre's support outgrows the first cutoff";
+  // the same run with a cutoff that is large enough from the start: the same pairs interact,
+  // the h solves differ by their tolerance (1e-6) only
+  const BlastResult fixed = run_blast("cutoff " + std::to_string(1.2 * grown.cutoff));
+  double dmax = 0.0;
+  for (std::size_t k = 0; k < grown.x.size(); ++k) {
+    const double d = std::fabs(grown.x[k] - fixed.x[k]);
+    dmax = std::max(dmax, std::min(d, 10.0 - d));    // periodic box of side 10
+  }
+  std::printf("cutoff auto grew %.4f -> %.4f; max |x_grown - x_fixed| = %.3e\n", grown.cutoff0,
+              grown.cutoff, dmax);
+  EXPECT_LT(dmax, 1e-6);
+}
+
+TEST(Hydro, CutoffGrowthRefusedWithForeignListsThenClearError)
+{
+  // another style's neighbour list (compute coord/atom): the cutoff cannot grow in the run, the
+  // run stops with the error naming the atom and the cutoff to set
+  const std::vector<std::string> setup = {"units lj", "atom_style atomic", "atom_modify map array",
+                                          "boundary p p p", "read_data " + GLASS};
+  const std::string msg = error_of(
+      setup, {"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes",
+              "fix fl all hypdiff/fluid integrate yes", "compute cn all coord/atom cutoff 1.0",
+              "dump d all custom 1 /dev/null id c_cn", "pair_style hypdiff/hydro neighbors 64 gradient sph cutoff auto 1.15",
+              "pair_coeff * *", "variable u0 atom 1e-4+50*exp(-((x-5)^2+(y-5)^2+(z-5)^2)/2)",
+              "set group all d_u v_u0", "run 60 post no"});
+  EXPECT_NE(msg.find("beyond the neighbour cutoff"), std::string::npos) << msg;
+  std::printf("%s\n", msg.c_str());
 }
 
 struct BadHydro {

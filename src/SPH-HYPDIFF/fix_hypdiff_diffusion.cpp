@@ -444,15 +444,22 @@ void FixHypDiffDiffusion::build_pair_list()
   pair_first.assign(nlocal, 0);
   pair_num.assign(nlocal, 0);
   pairs.clear();
-  const double cut = pair->cutforce;
+  double **x = atom->x;
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     pair_first[i] = static_cast<int>(pairs.size());
     if (!(mask[i] & groupbit)) continue;
     const Mat3 Ci = unpack_symmetric(pair->cmat[i]);
-    pair->for_each_in_support(i, cut, [&](int j, const Vec3 &rij, double r) {
-      if (!(mask[j] & groupbit)) return;
-      if (r >= 2.0 * std::max(h[i], h[j])) return;
+    const int *jlist = list->firstneigh[i];
+    const int jnum = list->numneigh[i];
+    for (int jj = 0; jj < jnum; ++jj) {
+      const int j = jlist[jj] & NEIGHMASK;
+      // the pair test on r^2 first: most of the skin-inflated list lies outside max(H_i, H_j)
+      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      const double rsq = rij.squaredNorm();
+      const double Hpair = 2.0 * std::max(h[i], h[j]);
+      if (rsq >= Hpair * Hpair || rsq == 0.0 || !(mask[j] & groupbit)) continue;
+      const double r = std::sqrt(rsq);
       PairRecord p;
       p.j = j;
       const double wri = kernel.dw_dr(r, h[i]) / r;
@@ -475,7 +482,7 @@ void FixHypDiffDiffusion::build_pair_list()
       // the plain kernel average keeps every pair dissipative
       p.geom = dissipation_geometry(rij, diss_kernel ? Vec3(0.5 * (gi + gj)) : gbar, hbar, epsilon);
       pairs.push_back(p);
-    });
+    }
     pair_num[i] = static_cast<int>(pairs.size()) - pair_first[i];
   }
   // per-atom masses (local + ghost), so that the pair loops index one array

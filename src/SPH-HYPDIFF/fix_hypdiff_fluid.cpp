@@ -30,6 +30,9 @@ FixHypDiffFluid::FixHypDiffFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
 {
   if (modify->get_fix_by_style("^hypdiff/fluid$").size() > 0)
     error->all(FLERR, "Only one fix hypdiff/fluid may be defined");
+  // a reneighbouring is forced when pair_style hypdiff's cutoff auto must grow
+  force_reneighbor = 1;
+  next_reneighbor = -1;
 
   int iarg = 3;
   while (iarg < narg) {
@@ -80,7 +83,8 @@ FixHypDiffFluid::~FixHypDiffFluid()
 
 int FixHypDiffFluid::setmask()
 {
-  return integrate ? (INITIAL_INTEGRATE | FINAL_INTEGRATE | END_OF_STEP) : 0;
+  // pre_exchange and end_of_step: the growth of pair_style hypdiff's cutoff auto
+  return (integrate ? (INITIAL_INTEGRATE | FINAL_INTEGRATE) : 0) | END_OF_STEP | PRE_EXCHANGE;
 }
 
 /* ----------------------------------------------------------------------
@@ -230,6 +234,10 @@ void FixHypDiffFluid::final_integrate()
 
 void FixHypDiffFluid::end_of_step()
 {
+  // a cutoff near its limit: reneighbour at the next step and grow it first (pre_exchange)
+  auto *pair = dynamic_cast<PairHypDiff *>(force->pair);
+  if (pair && pair->grow_pending) next_reneighbor = update->ntimestep + 1;
+  if (!integrate) return;
   if (dt_auto) {
     reset_timestep(step_limit());
   } else if (step_limit() < update->dt && !warned_dt) {
@@ -239,6 +247,22 @@ void FixHypDiffFluid::end_of_step()
                      "(use dt auto)", id, update->dt, dt_last, update->ntimestep);
     warned_dt = true;
   }
+}
+
+void FixHypDiffFluid::pre_exchange()
+{
+  if (next_reneighbor != update->ntimestep) return;
+  auto *pair = dynamic_cast<PairHypDiff *>(force->pair);
+  if (!pair || !pair->grow_pending) return;
+  if (!pair->grow_cutoff() && !warned_grow) {
+    if (comm->me == 0)
+      error->warning(FLERR, "pair_style {} cutoff auto: cannot grow the cutoff during the run while "
+                     "other styles hold neighbour lists (largest support 2h = {}, cutoff {}); it grows "
+                     "at the next run, or set a larger cutoff", force->pair_style, pair->support_max,
+                     pair->cutoff());
+    warned_grow = true;
+  }
+  pair->grow_pending = false;
 }
 
 /* ----------------------------------------------------------------------

@@ -26,6 +26,7 @@ class FixHypDiffFluid : public Fix {
   void initial_integrate(int) override;
   void final_integrate() override;
   void end_of_step() override;
+  void pre_exchange() override;
   double compute_scalar() override;
 
   // Per-atom fields live in custom properties (d_u, d_rho, d_h) owned by an internal
@@ -58,6 +59,7 @@ class FixHypDiffFluid : public Fix {
   double courant_force = 0.25; // dt <= courant_force sqrt(h m / |f|)
   double dt_last = 0.0;        // the limit found at the last evaluation
   bool warned_dt = false;
+  bool warned_grow = false;
   int index_vpred = -1, index_upred = -1, index_vlast = -1, index_ulast = -1;
   char *id_kdk = nullptr;
   double step_limit();         // collective

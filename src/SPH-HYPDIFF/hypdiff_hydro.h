@@ -79,6 +79,25 @@ inline HydroPairResult hydro_pair(double mj, double rhoi, double rhoj, double Pi
   return out;
 }
 
+// Both sides of one pair at once, for a half neighbour list: the force on i, m_i dv_i/dt (the
+// force on j is its exact negative), and du/dt of each side. Identical to hydro_pair(i, j) and
+// hydro_pair(j, i) (with r_ji = -r_ij, v_ji = -v_ij, gbar_ji = -gbar_ij) up to round-off.
+struct HydroPairBoth {
+  Vec3 f_i;
+  double du_i = 0.0, du_j = 0.0;
+};
+inline HydroPairBoth hydro_pair_both(double mi, double mj, double rhoi, double rhoj, double Pi,
+                                     double Pj, const Vec3 &vij, const Vec3 &gbar, double Pi_visc)
+{
+  HydroPairBoth out;
+  const double inv = 1.0 / (rhoi * rhoj);
+  const double vg = vij.dot(gbar);
+  out.f_i = (-mi * mj * ((Pi + Pj) * inv + Pi_visc)) * gbar;
+  out.du_i = mj * (Pi * inv + 0.5 * Pi_visc) * vg;
+  out.du_j = mi * (Pj * inv + 0.5 * Pi_visc) * vg;
+  return out;
+}
+
 // ---- Courant step of one pair (gasoline, physics.md §4.2) ----
 // approaching: eta hbar / [0.625 (c_i + c_j) + 0.375 (alpha (c_i + c_j) + 2 beta |mu|)]
 // receding   : eta h_i / (2 max(c_i, c_j))   [written with hbar for symmetry]

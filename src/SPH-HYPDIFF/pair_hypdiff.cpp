@@ -20,6 +20,7 @@
 #include "update.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -28,6 +29,8 @@ using namespace LAMMPS_NS;
 using namespace HypDiff;
 
 static constexpr double FOUR_PI_3 = 4.18879020478639098462;
+// the h solve first looks for the support within this factor of the previous one
+static constexpr double HSEARCH_WINDOW = 1.1;
 
 /* ---------------------------------------------------------------------- */
 
@@ -218,15 +221,28 @@ void PairHypDiff::init_style()
   if (domain->dimension != 3) error->all(FLERR, "pair_style {} requires dimension 3", force->pair_style);
   if (force->newton_pair == 0)
     error->all(FLERR, "pair_style {} requires newton pair on", force->pair_style);
-  neighbor->add_request(this, NeighConst::REQ_FULL);
+  add_neighbor_requests();
+  // cutoff auto also covers the supports of a continued run (h of every atom known)
+  double local = 0.0;
+  const double *h = fluid->h();
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (std::isfinite(h[i])) local = std::max(local, 2.0 * h[i]);
+  MPI_Allreduce(&local, &support_max, 1, MPI_DOUBLE, MPI_MAX, world);
+  grow_pending = false;
   // physics modules set these again in their init(), which runs after this one
   ghost_cmat_requested = false;
   correction_requested = false;
 }
 
+void PairHypDiff::add_neighbor_requests()
+{
+  neighbor->add_request(this, NeighConst::REQ_FULL);
+}
+
 /* ----------------------------------------------------------------------
-   cutoff auto: factor x the support radius of a particle at the mean number density,
-   H = (3 N / (4 pi n))^(1/3). Re-evaluated at every init (each run).
+   cutoff auto: factor x the larger of the support radius of a particle at the mean number
+   density, H = (3 N / (4 pi n))^(1/3), and the largest support 2h_i the atoms carry (a
+   continued run). Re-evaluated at every init (each run); grown during a run (grow_cutoff()).
 ------------------------------------------------------------------------- */
 
 double PairHypDiff::init_one(int, int)
@@ -236,9 +252,57 @@ double PairHypDiff::init_one(int, int)
     if (atom->natoms <= 0 || volume <= 0.0)
       error->all(FLERR, "pair_style hypdiff cutoff auto needs atoms in a box");
     const double n = atom->natoms / volume;
-    cut_global = cut_auto_factor * std::cbrt(nngb_target / (FOUR_PI_3 * n));
+    cut_global = cut_auto_factor * std::max(std::cbrt(nngb_target / (FOUR_PI_3 * n)), support_max);
   }
   return cut_global;
+}
+
+/* ----------------------------------------------------------------------
+   cutoff growth during a run (cutoff auto). The trigger leaves half of the margin factor - 1
+   unused, so that the supports, which change by a small fraction per step, stay inside the
+   old cutoff until the forced reneighbouring of the next step. LAMMPS re-initialises its
+   neighbour machinery without re-creating the lists when the requests are the same: the pair
+   re-issues its own requests, so this is only done when all lists are the pair's own (other
+   styles' requests would be lost); otherwise the run goes on and stops with the "needs kernel
+   support beyond the neighbour cutoff" error if a support outgrows the cutoff.
+------------------------------------------------------------------------- */
+
+static double growth_factor(double cut_auto_factor) { return std::max(cut_auto_factor, 1.1); }
+
+double PairHypDiff::grown_cutoff() const { return growth_factor(cut_auto_factor) * support_max; }
+
+bool PairHypDiff::grow_cutoff()
+{
+  for (int k = 0; k < neighbor->nlist; ++k)
+    if (neighbor->lists[k]->requestor != this) return false;
+  const double old_cut = cut_global;
+  cut_global = std::max(cut_global, grown_cutoff());
+  // the per-atom list capacity (neigh_modify one) must hold the candidates of the larger
+  // cutoff: the largest count now, scaled with the volume, with 50 % to spare for compression
+  // before the next growth
+  int local_count = 0, max_count = 0;
+  for (int ii = 0; ii < list->inum; ++ii) local_count = std::max(local_count, list->numneigh[list->ilist[ii]]);
+  MPI_Allreduce(&local_count, &max_count, 1, MPI_INT, MPI_MAX, world);
+  const double skin = neighbor->skin;
+  const double need = 1.5 * max_count * std::pow((cut_global + skin) / (old_cut + skin), 3);
+  if (need > neighbor->oneatom) {
+    neighbor->oneatom = static_cast<int>(std::min(need, 1e8));
+    neighbor->pgsize = std::max(neighbor->pgsize, 10 * neighbor->oneatom);
+  }
+  for (int i = 1; i <= atom->ntypes; ++i)
+    for (int j = 1; j <= atom->ntypes; ++j) cutsq[i][j] = cut_global * cut_global;
+  cutforce = cut_global;
+  add_neighbor_requests();
+  neighbor->init();          // the same requests: the lists are kept (or, after a change of
+                             // 'one', re-created for this pair alone) with the new cutoffs
+  neighbor->setup_bins();    // bins and stencils for the new cutoff
+  comm->setup();             // ghost cutoff (this runs before the atoms migrate)
+  grow_pending = false;
+  if (comm->me == 0)
+    utils::logmesg(lmp, "pair_style {}: cutoff grown from {:.6g} to {:.6g} at step {} (largest "
+                   "support 2h = {:.6g}; neigh_modify one {})\n", force->pair_style, old_cut,
+                   cut_global, update->ntimestep, support_max, neighbor->oneatom);
+  return true;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -315,23 +379,42 @@ void PairHypDiff::density_pass()
     mbuf.resize(jnum);
     jbuf.resize(jnum);
     int n = 0;
-    for (int jj = 0; jj < jnum; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq < cutsq_all) {
-        rbuf[n] = std::sqrt(rsq);
-        jbuf[n] = j;
-        mbuf[n++] = mass_of(j);
+    auto gather = [&](double rsq_max) {
+      n = 0;
+      for (int jj = 0; jj < jnum; ++jj) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        if (rsq < rsq_max) {
+          rbuf[n] = std::sqrt(rsq);
+          jbuf[n] = j;
+          mbuf[n++] = mass_of(j);
+        }
       }
-    }
-    HResult hr;
-    if (hdef == HDef::SMOOTH) {
-      hr = solve_h_smooth(kernel, rbuf.data(), n, nngb_target, htol, h[i], h_max, f_self);
-    } else {
+    };
+    auto solve = [&](double h_limit) {
+      if (hdef == HDef::SMOOTH)
+        return solve_h_smooth(kernel, rbuf.data(), n, nngb_target, htol, h[i], h_limit, f_self);
       // the count solve reorders its input: give it a copy, rbuf stays paired with mbuf
       sbuf.assign(rbuf.begin(), rbuf.begin() + n);
-      hr = solve_h_count(sbuf.data(), n, static_cast<int>(nngb_target), h_max);
+      return solve_h_count(sbuf.data(), n, static_cast<int>(nngb_target), h_limit);
+    };
+    // Candidates first from a window around the previous support (h changes little per step):
+    // N(H) grows monotonically with H, so a root found below the window edge, with every
+    // particle inside the window present, is the root over the whole cutoff. Otherwise retry
+    // with the whole cutoff. This skips most square roots and kernel evaluations of the
+    // skin-inflated list.
+    const double h_window = HSEARCH_WINDOW * h[i];
+    HResult hr;
+    bool found = false;
+    if (h_window > 0.0 && h_window < h_max) {
+      gather(4.0 * h_window * h_window);
+      hr = solve(h_window);
+      found = hr.status == HStatus::CONVERGED;
+    }
+    if (!found) {
+      gather(cutsq_all);
+      hr = solve(h_max);
     }
     if (hr.status == HStatus::NEED_LARGER_CUTOFF) {
       if (!bad_cut) bad_cut = tag[i], need_h = hr.h_needed;
@@ -359,6 +442,13 @@ void PairHypDiff::density_pass()
       if (!bad_rho) bad_rho = tag[i], bad_rho_val = rho[i];
   }
 
+  {
+    double local = 0.0;
+    for (int ii = 0; ii < list->inum; ++ii) local = std::max(local, 2.0 * h[list->ilist[ii]]);
+    MPI_Allreduce(&local, &support_max, 1, MPI_DOUBLE, MPI_MAX, world);
+    const double trigger = 1.0 + 0.5 * (growth_factor(cut_auto_factor) - 1.0);
+    grow_pending = cut_auto && support_max * trigger > cut_global;
+  }
   HypDiffUtil::error_if_bad_atom(lmp, bad_rho, bad_rho_val, "pair hypdiff",
                                  "has a non-finite position, h or density: rho =");
   // needed support 2h vs the list: report the cutoff that would hold it (with 10% margin)

@@ -61,6 +61,15 @@ class PairHypDiff : public Pair {
   int *fallback = nullptr;    // 1 where C_i = I was used because C_i^-1 was ill-conditioned
   bigint last_compute_step = -1;    // timestep of the last compute() (valid results)
   bigint geometry_evaluations = 0;  // how many times passes 1-2 ran (static mode: once per run)
+  double support_max = 0.0;          // largest support 2h_i of the last density pass (all ranks)
+  // cutoff auto: set by the density pass when the largest support has used half of the cutoff's
+  // margin; fix hypdiff/fluid then forces a reneighbouring and calls grow_cutoff()
+  bool grow_pending = false;
+  // Grows the cutoff to factor x support_max in the middle of a run (at a reneighbouring, before
+  // the atoms migrate): new cutoffs in the neighbour bins, stencils and lists and in the ghost
+  // cutoff. Returns false (and changes nothing) when neighbour lists of other styles exist.
+  bool grow_cutoff();
+  double cutoff() const { return cut_global; }
 
   class FixHypDiffFluid *fluid = nullptr;
   // set by physics modules in their init(): C_j of ghost atoms is needed (LESPH pair gradients),
@@ -97,6 +106,9 @@ class PairHypDiff : public Pair {
   std::vector<double> support_r;
   int *support_first = nullptr, *support_num = nullptr;    // per-particle neighbour distances, masses, scratch
 
+  // the engine's passes need a full list (id 0); derived styles add theirs
+  virtual void add_neighbor_requests();
+  double grown_cutoff() const;
   void reset_settings();
   void finish_settings();
   void grow_arrays();

@@ -12,6 +12,8 @@
 #include "hypdiff_lmp_util.h"
 #include "memory.h"
 #include "neigh_list.h"
+#include "neigh_request.h"
+#include "neighbor.h"
 #include "update.h"
 
 #include <cmath>
@@ -24,6 +26,7 @@ using namespace HypDiff;
 PairHypDiffHydro::PairHypDiffHydro(LAMMPS *lmp) : PairHypDiff(lmp)
 {
   comm_forward = 10;
+  comm_reverse = 1;    // du/dt of ghosts
 }
 
 PairHypDiffHydro::~PairHypDiffHydro()
@@ -92,6 +95,21 @@ void PairHypDiffHydro::init_style()
   if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
 }
 
+// the engine's passes (h, rho, C_i, velocity gradients) need every neighbour of i: the full
+// list (id 0); the force pass visits each pair once: a half list (id 1, newton on)
+void PairHypDiffHydro::add_neighbor_requests()
+{
+  PairHypDiff::add_neighbor_requests();
+  neighbor->add_request(this)->set_id(HALF_LIST_ID);
+}
+
+void PairHypDiffHydro::init_list(int id, NeighList *ptr)
+{
+  if (id == HALF_LIST_ID) half_list = ptr;
+  else
+    list = ptr;
+}
+
 void PairHypDiffHydro::grow_hydro()
 {
   if (atom->nmax <= hmax) return;
@@ -151,22 +169,25 @@ void PairHypDiffHydro::force_pass(int, int)
     comm->forward_comm(this, 10);
   }
 
-  // pass 3: forces, du/dt, Courant step. Pressures and sound speeds once per atom (local and
-  // ghost); pairs are tested against max(H_i, H_j)^2 before any square root.
+  // pass 3: forces, du/dt, Courant step over the half list: each pair once, both sides at once
+  // (the force on a ghost returns with LAMMPS' reverse comm, its du/dt with ours). Pressures and
+  // sound speeds once per atom (local and ghost); pairs are tested against max(H_i, H_j)^2
+  // before any square root.
   const int nall = nlocal + atom->nghost;
   pres.resize(nall);
   csnd.resize(nall);
   for (int i = 0; i < nall; ++i) {
     pres[i] = ideal_gas_pressure(rho[i], ustate[i], gamma);
     csnd[i] = ideal_gas_sound_speed(ustate[i], gamma);
+    dudt_hydro[i] = 0.0;
   }
   double **x = atom->x;
   double **f = atom->f;
   double dtmin = std::numeric_limits<double>::infinity();
-  for (int ii = 0; ii < list->inum; ++ii) {
-    const int i = list->ilist[ii];
+  for (int ii = 0; ii < half_list->inum; ++ii) {
+    const int i = half_list->ilist[ii];
     if (!(ustate[i] > 0.0) && !badu) badu = atom->tag[i], badval = ustate[i];
-    const double Pi = pres[i], ci = csnd[i], hi = h[i], rhoi = rho[i];
+    const double Pi = pres[i], ci = csnd[i], hi = h[i], rhoi = rho[i], mi = mass_of(i);
     const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
     Mat3 Mi;
     if (recon)
@@ -174,10 +195,10 @@ void PairHypDiffHydro::force_pass(int, int)
         for (int b = 0; b < 3; ++b) Mi(a, b) = vgrad[i][3 * a + b];
     const Mat3 Ci = lesph ? unpack_symmetric(cmat[i]) : Mat3::Identity();
     const double fi = need_grad ? vgrad[i][9] : 1.0;
-    Vec3 acc = Vec3::Zero();
-    double du = 0.0;
-    const int *jlist = list->firstneigh[i];
-    const int jnum = list->numneigh[i];
+    Vec3 force_i = Vec3::Zero();
+    double du_i = 0.0;
+    const int *jlist = half_list->firstneigh[i];
+    const int jnum = half_list->numneigh[i];
     for (int jj = 0; jj < jnum; ++jj) {
       const int j = jlist[jj] & NEIGHMASK;
       const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
@@ -204,15 +225,17 @@ void PairHypDiffHydro::force_pass(int, int)
         const double fj = need_grad ? vgrad[j][9] : 1.0;
         visc = av_pi(mu, 0.5 * (ci + cj), 0.5 * (rhoi + rho[j]), av_alpha, av_beta, 0.5 * (fi + fj));
       }
-      const HydroPairResult p = hydro_pair(mass_of(j), rhoi, rho[j], Pi, pres[j], vij, gbar, visc);
-      acc += p.dv;
-      du += p.du;
+      const HydroPairBoth p = hydro_pair_both(mi, mass_of(j), rhoi, rho[j], Pi, pres[j], vij, gbar, visc);
+      force_i += p.f_i;
+      f[j][0] -= p.f_i(0), f[j][1] -= p.f_i(1), f[j][2] -= p.f_i(2);
+      du_i += p.du_i;
+      dudt_hydro[j] += p.du_j;
       dtmin = std::min(dtmin, pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
     }
-    const double mi = mass_of(i);
-    f[i][0] += mi * acc(0), f[i][1] += mi * acc(1), f[i][2] += mi * acc(2);
-    dudt_hydro[i] = du;
+    f[i][0] += force_i(0), f[i][1] += force_i(1), f[i][2] += force_i(2);
+    dudt_hydro[i] += du_i;
   }
+  comm->reverse_comm(this);
   HypDiffUtil::error_if_bad_atom(lmp, badu, badval, "pair_style hypdiff/hydro",
                                  "needs u > 0 (ideal gas), has u =");
   dt_courant_local = dtmin;
@@ -248,6 +271,18 @@ void PairHypDiffHydro::unpack_forward_comm(int n, int first, double *buf)
     for (int i = first; i < first + n; ++i)
       for (int c = 0; c < 10; ++c) vgrad[i][c] = buf[m++];
   }
+}
+
+int PairHypDiffHydro::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; ++i) buf[m++] = dudt_hydro[i];
+  return m;
+}
+
+void PairHypDiffHydro::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  for (int k = 0; k < n; ++k) dudt_hydro[list_[k]] += buf[k];
 }
 
 double PairHypDiffHydro::memory_usage()

@@ -7,7 +7,8 @@
    Per force evaluation, after the engine's density and geometry passes:
      1. ghosts of the predicted velocity and u (fix hypdiff/fluid integrate yes), or of v, u;
      2. velocity-gradient tensor M_i (LESPH-corrected), div v, curl v, Balsara f_i; ghosts;
-     3. pair forces and du/dt over r < max(H_i, H_j); the pair Courant step.
+     3. pair forces and du/dt over r < max(H_i, H_j), each pair once from a half list (the
+        ghosts' du/dt reverse-communicated); the pair Courant step.
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -34,6 +35,9 @@ class PairHypDiffHydro : public PairHypDiff {
   void init_style() override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  void init_list(int, class NeighList *) override;
   double memory_usage() override;
 
   double gamma = 5.0 / 3.0;
@@ -47,12 +51,15 @@ class PairHypDiffHydro : public PairHypDiff {
 
  protected:
   void force_pass(int, int) override;
+  void add_neighbor_requests() override;
   const char *extra_keywords() const override
   {
     return ", gamma, av_alpha, av_beta, balsara, recon, courant";
   }
 
  private:
+  static constexpr int HALF_LIST_ID = 1;
+  class NeighList *half_list = nullptr;    // the force pass's list; the engine's full list is 'list'
   int hmax = 0;
   double **vstate = nullptr;    // velocity used by the force pass (local + ghost)
   double *ustate = nullptr;     // u used by the force pass (local + ghost)
