@@ -33,6 +33,11 @@ FixHypDiffFluid::FixHypDiffFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
   // a reneighbouring is forced when pair_style hypdiff's cutoff auto must grow
   force_reneighbor = 1;
   next_reneighbor = -1;
+  // global vector: step limit, the pair's neighbour cutoff, its growths (cutoff auto)
+  vector_flag = 1;
+  size_vector = 3;
+  global_freq = 1;
+  extvector = 0;
 
   int iarg = 3;
   while (iarg < narg) {
@@ -299,6 +304,14 @@ void FixHypDiffFluid::reset_timestep(double dt)
 double FixHypDiffFluid::compute_scalar()
 {
   return dt_last;
+}
+
+double FixHypDiffFluid::compute_vector(int k)
+{
+  auto *pair = dynamic_cast<PairHypDiff *>(force->pair);
+  if (k == 0) return dt_last;
+  if (k == 1) return pair ? pair->cutoff() : 0.0;
+  return pair ? pair->cutoff_growths : 0;
 }
 
 /* ----------------------------------------------------------------------

@@ -28,6 +28,7 @@ class FixHypDiffFluid : public Fix {
   void end_of_step() override;
   void pre_exchange() override;
   double compute_scalar() override;
+  double compute_vector(int) override;
 
   // Per-atom fields live in custom properties (d_u, d_rho, d_h) owned by an internal
   // fix property/atom, so that set, dump custom, variables, read_data/write_data, migration,

@@ -298,6 +298,7 @@ bool PairHypDiff::grow_cutoff()
   neighbor->setup_bins();    // bins and stencils for the new cutoff
   comm->setup();             // ghost cutoff (this runs before the atoms migrate)
   grow_pending = false;
+  ++cutoff_growths;
   if (comm->me == 0)
     utils::logmesg(lmp, "pair_style {}: cutoff grown from {:.6g} to {:.6g} at step {} (largest "
                    "support 2h = {:.6g}; neigh_modify one {})\n", force->pair_style, old_cut,

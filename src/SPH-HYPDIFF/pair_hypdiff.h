@@ -70,6 +70,7 @@ class PairHypDiff : public Pair {
   // cutoff. Returns false (and changes nothing) when neighbour lists of other styles exist.
   bool grow_cutoff();
   double cutoff() const { return cut_global; }
+  int cutoff_growths = 0;    // grow_cutoff() calls since the pair style was defined
 
   class FixHypDiffFluid *fluid = nullptr;
   // set by physics modules in their init(): C_j of ghost atoms is needed (LESPH pair gradients),

@@ -370,8 +370,8 @@ def has_result(test, parsed):
 
 def parse_log(text, test=None):
     """RESULT fields, the last Loop time line, and the first/last thermo row of the timed run.
-    Hydro tests run in several segments (Sedov's cutoff stages, the hydrostatic atmosphere's
-    reports every buoyancy time): their loop_time / loop_steps are the sums over the runs with
+    Hydro tests may run in several segments (the hydrostatic atmosphere's reports every buoyancy
+    time; Sedov runs once, its cutoff growing inside the run): their loop_time / loop_steps are the sums over the runs with
     steps (for Sod, one run: its Loop time); their HIST lines are kept as the list `hist`."""
     out = {}
     m = RESULT_RE.findall(text)
@@ -382,7 +382,7 @@ def parse_log(text, test=None):
                 try:
                     if k in ("test", "tag"):
                         out[k] = v
-                    elif k in ("particles", "steps", "nngb", "stages", "fluid"):
+                    elif k in ("particles", "steps", "nngb", "stages", "growths", "fluid"):
                         out[k] = int(v)
                     else:
                         out[k] = float(v)
@@ -1036,9 +1036,8 @@ class Report:
                    "tube has at least three resolutions.")
             self.w()
         self.w("Wall time in the tables is LAMMPS' `Loop time` of the timed run (the diffusion or hydro "
-               "steps only; set-up, glass replication and the dump are excluded; the hydro tests that run in "
-               "segments, Sedov's cutoff stages and the hydrostatic atmosphere's reports, give the sum over "
-               "the segments; the whole-process wall time is in results.json/csv as `wall`). With %d runs at "
+               "steps only; set-up, glass replication and the dump are excluded; the hydrostatic "
+               "atmosphere, which runs in segments (its reports), gives the sum over the segments; the whole-process wall time is in results.json/csv as `wall`). With %d runs at "
                "a time on a shared machine the timings include contention for cores and memory bandwidth. "
                "`us/(particle step)` = wall / (particles x steps) in microseconds.%s%s" % (
                    self.args.jobs,
@@ -2045,17 +2044,17 @@ class Report:
                "N = 16; the N = 32 runs use the fixed `rinj_abs %s`, the same radius, since 2 h0 at N = 32 "
                "costs >= 8 min a run); %s neighbours, courant %s, tend = %s (similarity radius R = 0.348; the "
                "run stops at the first step with time >= tend and the analysis uses that time). The neighbour "
-               "cutoff grows in stages as the centre empties (`stages`, final `cutoff factor` in mean-density "
-               "supports). Analysis: `examples/sedov/sedov_analysis.py` (`analyse`): the particles' density "
+               "cutoff grows during the run as the centre empties (`cutoff auto 1.5`: `growths`, final `cutoff "
+               "factor` = cutoff / mean-density support 2 h0). Analysis: `examples/sedov/sedov_analysis.py` (`analyse`): the particles' density "
                "binned in r (dr = 0.01); **r_peak** = radius of the binned density maximum (parabola through "
                "the top three bins), **r_half** = outwards from the peak, where the binned density falls to "
                "(rho0 + rho_peak)/2 (the middle of the smoothed jump); errors (r - R)/R against R(t) = xi0 "
                "(E t^2/rho0)^(1/5), xi0 = 1.15167; L1_rho = particle mean of |rho - rho_exact(r)| over r < 0.5 "
-               "(similarity profile; exact peak density 4). Wall time: the sum of the stages' `Loop time`."
+               "(similarity profile; exact peak density 4). Wall time: the run's `Loop time`."
                % (d.get("ubg"), d.get("E"), d.get("inject"), d.get("rinj"), SEDOV_RINJ_ABS, d.get("nngb"),
                   d.get("courant"), d.get("tend")))
         self.w()
-        cols = [("particles", "particles", "%d"), ("steps", "steps", "%d"), ("stages", "stages", "%d"),
+        cols = [("particles", "particles", "%d"), ("steps", "steps", "%d"), ("growths", "cutoff growths", "%d"),
                 ("cutoff_factor", "cutoff factor", "%.2f"), ("loop_time", "wall (s)", "%.2f"),
                 ("us_pps", "us/(particle step)", "%.1f"), ("R_sim", "R(t)", "%.4f"),
                 ("err_peak", "err r_peak", "%+.3f"), ("err_half", "err r_half", "%+.3f"),
@@ -2261,7 +2260,7 @@ def write_raw(results, outdir):
              "dE_rel", "umin", "umax", "outside", "sigma_perp",
              # hydro: Sod, Sedov, hydrostatic atmosphere
              "time", "t_end", "L1_rho", "L1_v", "L1_P", "momentum_x", "momentum", "R_sim", "r_peak",
-             "err_peak", "r_half", "err_half", "rho_peak", "stages", "cutoff_factor", "max_h_over_h0",
+             "err_peak", "r_half", "err_half", "rho_peak", "growths", "cutoff_factor", "max_h_over_h0",
              "fluid", "mach_max", "Ekin", "ie_change", "dumax", "dTband", "lmp_id", "start"]
     with open(os.path.join(outdir, "results.csv"), "w", newline="") as f:
         wr = csv.writer(f)
