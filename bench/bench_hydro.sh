@@ -12,12 +12,14 @@ set -euo pipefail
 NAME=bench_hydro
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/bench_common.sh"
 
-VARIANTS="gdsph:sph:no:none lesph:lesph:no:none lesph_recon:lesph:yes:none gdsph_unused_bfield:sph:no:bfield gdsph_kappa0_diffusion:sph:no:diffusion"
+# name:gradient:recon:extra:balsara (gdsph_no_balsara: without the velocity-gradient pass, the
+# work closest to the baseline's, which has neither that pass nor an h solve)
+VARIANTS="gdsph:sph:no:none:yes gdsph_no_balsara:sph:no:none:no lesph:lesph:no:none:yes lesph_recon:lesph:yes:none:yes gdsph_unused_bfield:sph:no:bfield:yes gdsph_kappa0_diffusion:sph:no:diffusion:yes"
 LOAD_BEFORE="$(cut -d' ' -f1-3 /proc/loadavg)"
 for np in $RANKS; do
   for v in $VARIANTS; do
-    IFS=: read -r name grad recon extra <<< "$v"
-    run "$name" "$np" "$NSTEPS" hypdiff_hydro.in -var data "$GLASS" -var grad "$grad" -var recon "$recon" -var extra "$extra"
+    IFS=: read -r name grad recon extra balsara <<< "$v"
+    run "$name" "$np" "$NSTEPS" hypdiff_hydro.in -var data "$GLASS" -var grad "$grad" -var recon "$recon" -var extra "$extra" -var balsara "$balsara"
   done
   run idealgas "$np" "$((NSTEPS * HC_FACTOR))" sph_idealgas.in -var data "$WORK/glass_sph.data" -var H "$H"
 done
@@ -30,8 +32,8 @@ OUT="$RESULTS/hydro_vs_idealgas.md"
   machine_header "$@"
   echo "$((4096 * REP * REP * REP)) particles of the shipped glass as a gas (u = 1, small shear velocity), fixed step."
   echo "hypdiff/hydro: every step h from the neighbour number, density, (LESPH: C_i), velocity gradients,"
-  echo "Balsara, forces over a full list. Baseline: fixed-h density (sph/rhosum) and ideal-gas forces"
-  echo "(sph/idealgas) over half lists, support H = $H (~64 neighbours). 'unused' rows: an unused d2_B"
+  echo "Balsara, forces over a half list. Baseline: fixed-h density (sph/rhosum, full list) and ideal-gas"
+  echo "forces (sph/idealgas, half list), support H = $H (~64 neighbours). 'unused' rows: an unused d2_B"
   echo "field declared, and a kappa = 0 diffusion channel, on top of gdsph."
   echo "Times are wall-clock microseconds per particle-step (Loop time / (steps x particles))."
   echo

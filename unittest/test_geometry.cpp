@@ -132,3 +132,16 @@ TEST(Geometry, SymmetricPackingRoundTrips)
   pack_symmetric(C, p);
   EXPECT_EQ(unpack_symmetric(p), C);
 }
+
+TEST(Packing, SymmetricCombinationTimesMatchesDenseProduct)
+{
+  Mat3 A, B;
+  A << 2.0, 0.3, -0.1, 0.3, 1.5, 0.2, -0.1, 0.2, 0.8;
+  B << 1.1, -0.4, 0.5, -0.4, 0.9, 0.05, 0.5, 0.05, 1.7;
+  double a6[6], b6[6];
+  pack_symmetric(A, a6);
+  pack_symmetric(B, b6);
+  const Vec3 r(0.3, -1.2, 0.7);
+  const Vec3 expect = (0.7 * A + -0.25 * B) * r;
+  EXPECT_NEAR((symmetric_combination_times(0.7, a6, -0.25, b6, r) - expect).norm(), 0.0, 1e-15);
+}

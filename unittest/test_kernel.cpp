@@ -692,3 +692,22 @@ TEST(ShippedKernelFiles, StandardSetIsPresent)
     EXPECT_NEAR(mix.w(r, 1.0), 0.5 * c2.w(r, 1.0) + 0.5 * c4.w(r, 1.0), 1e-14 * mix.w(0.0, 1.0));
   }
 }
+
+TEST(KernelBasis, ShapeAndDerivativeTogetherMatchSeparate)
+{
+  for (const auto &name : HypDiff::kernel_basis_names()) {
+    const HypDiff::KernelBasis b = HypDiff::kernel_basis_from_name(name);
+    for (int k = 0; k <= 1000; ++k) {
+      const double q = 1.05 * k / 1000.0;
+      double f, df;
+      basis_shape_and_derivative(b, q, f, df);
+      EXPECT_NEAR(f, basis_shape(b, q), 1e-14) << name << " q=" << q;
+      EXPECT_NEAR(df, basis_shape_derivative(b, q), 1e-13) << name << " q=" << q;
+    }
+  }
+  const Kernel k = Kernel::from_text("basis wendland/c2 0.25\nbasis wendland/c6 0.75\n");
+  double s, ds;
+  k.shape_and_derivative(0.4, s, ds);
+  EXPECT_NEAR(s, k.shape(0.4), 1e-14);
+  EXPECT_NEAR(ds, k.shape_derivative(0.4), 1e-13);
+}

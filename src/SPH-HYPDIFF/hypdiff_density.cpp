@@ -32,8 +32,10 @@ HResult solve_h_smooth(const Kernel &k, const double *r, int n, double target, d
     for (int j = 0; j < n; ++j) {
       const double q = r[j] * iH;
       if (q < 1.0) {
-        s += k.shape(q);
-        ds -= k.shape_derivative(q) * q * iH;
+        double f, df;
+        k.shape_and_derivative(q, f, df);
+        s += f;
+        ds -= df * q * iH;
       }
     }
     N = FOUR_PI_3 * s;

@@ -85,6 +85,14 @@ inline Mat3 unpack_symmetric(const double *c6)
   C << c6[0], c6[3], c6[4], c6[3], c6[1], c6[5], c6[4], c6[5], c6[2];
   return C;
 }
+// (a A + b B) r for packed symmetric A, B: the LESPH pair gradient with one mat-vec per pair
+inline Vec3 symmetric_combination_times(double a, const double *A, double b, const double *B, const Vec3 &r)
+{
+  const double xx = a * A[0] + b * B[0], yy = a * A[1] + b * B[1], zz = a * A[2] + b * B[2];
+  const double xy = a * A[3] + b * B[3], xz = a * A[4] + b * B[4], yz = a * A[5] + b * B[5];
+  return Vec3(xx * r(0) + xy * r(1) + xz * r(2), xy * r(0) + yy * r(1) + yz * r(2),
+              xz * r(0) + yz * r(1) + zz * r(2));
+}
 
 }    // namespace HypDiff
 

@@ -70,6 +70,40 @@ inline double basis_shape_derivative(KernelBasis b, double q)
   return 0.0;
 }
 
+// f(q) and f'(q) together, sharing the powers of (1 - q): the h solve evaluates both for every
+// neighbour at every Newton step. Equal to basis_shape / basis_shape_derivative.
+inline void basis_shape_and_derivative(KernelBasis b, double q, double &f, double &df)
+{
+  if (q >= 1.0) {
+    f = df = 0.0;
+    return;
+  }
+  const double t = 1.0 - q;
+  switch (b) {
+    case KernelBasis::WENDLAND_C2: {
+      const double t3 = t * t * t;
+      f = t3 * t * (1.0 + 4.0 * q);
+      df = -20.0 * q * t3;
+      return;
+    }
+    case KernelBasis::WENDLAND_C4: {
+      const double t5 = detail::pow5(t);
+      f = t5 * t * (1.0 + 6.0 * q + 35.0 / 3.0 * q * q);
+      df = -56.0 / 3.0 * q * t5 * (1.0 + 5.0 * q);
+      return;
+    }
+    case KernelBasis::WENDLAND_C6: {
+      const double t7 = detail::pow4(t) * t * t * t;
+      f = t7 * t * (1.0 + 8.0 * q + 25.0 * q * q + 32.0 * q * q * q);
+      df = -22.0 * q * t7 * (1.0 + 7.0 * q + 16.0 * q * q);
+      return;
+    }
+    default:
+      f = basis_shape(b, q);
+      df = basis_shape_derivative(b, q);
+  }
+}
+
 // 3D normalisation sigma of a basis kernel (analytic), so that sigma/H^3 f(r/H) integrates to 1.
 double basis_norm_3d(KernelBasis b);
 
@@ -105,6 +139,17 @@ class Kernel {
     for (std::size_t k = 0; k < terms_.size(); ++k)
       s += norm_[k] * basis_shape_derivative(terms_[k].basis, q);
     return s;
+  }
+
+  void shape_and_derivative(double q, double &s, double &ds) const
+  {
+    s = ds = 0.0;
+    for (std::size_t k = 0; k < terms_.size(); ++k) {
+      double f, df;
+      basis_shape_and_derivative(terms_[k].basis, q, f, df);
+      s += norm_[k] * f;
+      ds += norm_[k] * df;
+    }
   }
 
   static double support(double h) { return 2.0 * h; }

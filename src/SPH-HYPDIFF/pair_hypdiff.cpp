@@ -30,7 +30,7 @@ using namespace HypDiff;
 
 static constexpr double FOUR_PI_3 = 4.18879020478639098462;
 // the h solve first looks for the support within this factor of the previous one
-static constexpr double HSEARCH_WINDOW = 1.1;
+static constexpr double HSEARCH_WINDOW = 1.05;
 
 /* ---------------------------------------------------------------------- */
 

@@ -193,7 +193,7 @@ void PairHypDiffHydro::force_pass(int, int)
     if (recon)
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) Mi(a, b) = vgrad[i][3 * a + b];
-    const Mat3 Ci = lesph ? unpack_symmetric(cmat[i]) : Mat3::Identity();
+    const double *Ci = cmat[i];    // packed C_i (LESPH)
     const double fi = need_grad ? vgrad[i][9] : 1.0;
     Vec3 force_i = Vec3::Zero();
     double du_i = 0.0;
@@ -206,8 +206,9 @@ void PairHypDiffHydro::force_pass(int, int)
       const double Hmax = 2.0 * std::max(hi, h[j]);
       if (rsq >= Hmax * Hmax || rsq == 0.0) continue;
       const double r = std::sqrt(rsq);
-      const Vec3 gi = (kernel.dw_dr(r, hi) / r) * rij, gj = (kernel.dw_dr(r, h[j]) / r) * rij;
-      const Vec3 gbar = lesph ? Vec3(0.5 * (Ci * gi + unpack_symmetric(cmat[j]) * gj)) : Vec3(0.5 * (gi + gj));
+      const double wi = 0.5 * kernel.dw_dr(r, hi) / r, wj = 0.5 * kernel.dw_dr(r, h[j]) / r;
+      // gbar = [C_i grad_i W(h_i) + C_j grad_i W(h_j)] / 2 = (w_i C_i + w_j C_j) r_ij
+      const Vec3 gbar = lesph ? symmetric_combination_times(wi, Ci, wj, cmat[j], rij) : Vec3((wi + wj) * rij);
       const Vec3 vj(vstate[j][0], vstate[j][1], vstate[j][2]);
       const Vec3 vij = vi - vj;
       const double hbar = 0.5 * (hi + h[j]);
