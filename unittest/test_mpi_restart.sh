@@ -68,5 +68,16 @@ ranks_and_restart diffusion d 1e-12
 # pair_style hypdiff/hydro + KDK with adaptive step; 30 dynamic steps amplify the
 # summation-order round-off of the ranks
 ranks_and_restart hydro h 1e-10
+# cutoff auto growing during a run (a blast): the growth happens, at the same steps on every
+# rank count (the neighbour machinery and the ghost cutoff are re-initialised on all ranks)
+for np in 1 2 4; do
+  check "hydro_grow_np$np" mpirun -np $np --oversubscribe "$lmp" -in "$here/inputs/hydro_grow.in" \
+    -var tag np$np -log log.grow$np -screen none
+done
+check "hydro_grow_happened" grep -q "cutoff grown" log.grow1
+for np in 2 4; do
+  check "hydro_grow_np1_vs_np$np" python3 "$here/compare_dumps.py" ggrow_np1.dump ggrow_np$np.dump 1e-10
+  check "hydro_grow_same_growths_np$np" bash -c "g1=\$(grep GROWTHS log.grow1); [ -n \"\$g1\" ] && [ \"\$g1\" = \"\$(grep GROWTHS log.grow$np)\" ]"
+done
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
