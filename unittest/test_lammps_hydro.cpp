@@ -80,6 +80,31 @@ TEST(Hydro, UniformGasAtRestStaysAtRest)
   }
 }
 
+TEST(Hydro, ThermoPressureAndEnergy)
+{
+  // a uniform gas at rest: the pair virial gives thermo press = P = (gamma - 1) rho u up to
+  // glass noise (no kinetic part at T = 0); pe is the thermal energy sum m u, so etotal is the
+  // conserved total energy
+  for (const char *g : {"sph", "lesph"}) {
+    Lmp l;
+    hydro_scene(l, std::string("gradient ") + g, "1.0");
+    l.cmds({"velocity all set 0 0 0", "variable rho atom d_rho", "compute rhomean all reduce ave v_rho",
+            "thermo_style custom step press pe etotal c_rhomean", "run 0 post no"});
+    const double P = (5.0 / 3.0 - 1.0) * l.eval("c_rhomean") * 1.0;
+    const double press = l.eval("press");
+    std::printf("uniform gas, %s: thermo press %.5f, (gamma-1) rho u %.5f\n", g, press, P);
+    EXPECT_NEAR(press / P, 1.0, 0.03) << g;
+    // pe is per atom in lj units (thermo_modify norm yes): sum m u / N = 1 here
+    EXPECT_NEAR(l.eval("pe"), 1.0, 1e-12) << g;
+  }
+  // moving gas: etotal (normalised) tracks sum m (v^2/2 + u) / N, the KDK's energy, up to the
+  // O(dt^2) difference of the predicted u^{n+1} of the force pass (measured 1.8e-4)
+  Lmp l;
+  hydro_scene(l, "gradient sph", "1.0+0.5*sin(2*PI*x/10)");
+  l.cmds({"thermo_style custom step etotal c_p[4]", "run 20 post no"});
+  EXPECT_NEAR(l.eval("etotal"), l.eval("c_p[4]") / 1000.0, 1e-3 * l.eval("etotal"));
+}
+
 TEST(Hydro, FrozenParticlesNeitherMoveNorHeat)
 {
   Lmp l;

@@ -40,7 +40,7 @@ PairHypDiff::PairHypDiff(LAMMPS *lmp) : Pair(lmp)
   restartinfo = 0;
   one_coeff = 1;
   manybody_flag = 1;
-  no_virial_fdotr_compute = 1;    // full neighbour list: forces are written to i only
+  no_virial_fdotr_compute = 1;    // the styles with forces tally their virial per pair
   comm_forward = 6;
   reset_settings();
 }

@@ -128,6 +128,7 @@ void PairHypDiffHydro::grow_hydro()
 
 void PairHypDiffHydro::force_pass(int, int)
 {
+  // ev_init() ran in the engine's compute(): eflag_*/vflag_* and evflag are set
   grow_hydro();
   const int nlocal = atom->nlocal;
   const bool predicted = fluid->integrating();
@@ -231,10 +232,18 @@ void PairHypDiffHydro::force_pass(int, int)
       f[j][0] -= p.f_i(0), f[j][1] -= p.f_i(1), f[j][2] -= p.f_i(2);
       du_i += p.du_i;
       dudt_hydro[j] += p.du_j;
+      // the pair's virial (thermo press, compute pressure, stress/atom); the force is not
+      // central with LESPH gradients
+      if (vflag_either)
+        ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, p.f_i(0), p.f_i(1), p.f_i(2), rij(0), rij(1), rij(2));
       dtmin = std::min(dtmin, pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
     }
     f[i][0] += force_i(0), f[i][1] += force_i(1), f[i][2] += force_i(2);
     dudt_hydro[i] += du_i;
+    // the pair's energy is the thermal energy m_i u_i (u of the force pass: the predicted
+    // u^{n+1} with fix hypdiff/fluid integrate yes), so that thermo etotal = kinetic + thermal
+    if (eflag_global) eng_vdwl += mi * ustate[i];
+    if (eflag_atom) eatom[i] += mi * ustate[i];
   }
   comm->reverse_comm(this);
   HypDiffUtil::error_if_bad_atom(lmp, badu, badval, "pair_style hypdiff/hydro",
