@@ -3,6 +3,7 @@
 // step, a uniform state stays at rest, frozen particles, bad inputs.
 #include "atom.h"
 #include "fix.h"
+#include "group.h"
 #include "force.h"
 #include "pair_hypdiff.h"
 #include "lmp_fixture.h"
@@ -103,6 +104,75 @@ TEST(Hydro, ThermoPressureAndEnergy)
   hydro_scene(l, "gradient sph", "1.0+0.5*sin(2*PI*x/10)");
   l.cmds({"thermo_style custom step etotal c_p[4]", "run 20 post no"});
   EXPECT_NEAR(l.eval("etotal"), l.eval("c_p[4]") / 1000.0, 1e-3 * l.eval("etotal"));
+}
+
+TEST(Hydro, FixGravityIsAUniformBoost)
+{
+  // SPH forces depend on relative positions and velocities only: with fix gravity every particle
+  // gets x_g = x + g t^2/2, v_g = v + g t (the KDK is exact for a constant acceleration)
+  auto run = [](bool gravity) {
+    Lmp l;
+    hydro_scene(l, "gradient lesph recon yes", "1.0+0.5*sin(2*PI*x/10)", "integrate yes dt fixed");
+    if (gravity) l.cmd("fix g all gravity 0.5 vector 0 0 -1");
+    l.cmds({"timestep 0.02", "run 30 post no"});
+    const int n = l.lmp->atom->nlocal;
+    std::vector<double> xv(6 * n);
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < 3; ++d) {
+        xv[6 * (l.lmp->atom->tag[i] - 1) + d] = l.lmp->atom->x[i][d];
+        xv[6 * (l.lmp->atom->tag[i] - 1) + 3 + d] = l.lmp->atom->v[i][d];
+      }
+    return xv;
+  };
+  const std::vector<double> a = run(false), b = run(true);
+  const double t = 0.6, g = -0.5;
+  double dx = 0.0, dv = 0.0;
+  for (std::size_t k = 0; k < a.size() / 6; ++k)
+    for (int d = 0; d < 3; ++d) {
+      double sx = b[6 * k + d] - a[6 * k + d] - (d == 2 ? 0.5 * g * t * t : 0.0);
+      sx -= 10.0 * std::round(sx / 10.0);    // periodic box of side 10
+      dx = std::max(dx, std::fabs(sx));
+      dv = std::max(dv, std::fabs(b[6 * k + 3 + d] - a[6 * k + 3 + d] - (d == 2 ? g * t : 0.0)));
+    }
+  std::printf("fix gravity: max |x_g - x - g t^2/2| = %.2e, max |v_g - v - g t| = %.2e\n", dx, dv);
+  EXPECT_LT(dx, 1e-9);
+  EXPECT_LT(dv, 1e-9);
+}
+
+TEST(Hydro, FixedBoundaryWithFrozenWallsHoldsTheGas)
+{
+  // boundary p p f with two frozen layers thicker than a support as walls: a uniform gas stays
+  // at rest between them, and under fix gravity it settles on the floor without losing atoms
+  for (const bool gravity : {false, true}) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({"change_box all boundary p p f", "region wall block INF INF INF INF 2.6 7.4 side out units box",
+            "group wall region wall", "group gas subtract all wall", "neighbor 0.5 bin",
+            "neigh_modify every 1 delay 0 check yes", "fix fl gas hypdiff/fluid integrate yes",
+            "pair_style hypdiff/hydro neighbors 64 gradient lesph cutoff auto 1.6", "pair_coeff * *",
+            "set group all d_u 1.0", "velocity all set 0 0 0", "variable zg atom z",
+            "compute zmin gas reduce min v_zg", "compute zcm gas com", "thermo_modify lost error",
+            "run 0 post no"});
+    if (gravity) l.cmd("fix g gas gravity 0.05 vector 0 0 -1");
+    const double zcm0 = l.eval("c_zcm[3]");
+    l.cmd("run 60 post no");
+    double vmax = 0.0;
+    const int gasbit = l.lmp->group->bitmask[l.lmp->group->find("gas")];
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i)
+      if (l.lmp->atom->mask[i] & gasbit)
+        for (int d = 0; d < 3; ++d) vmax = std::max(vmax, std::fabs(l.lmp->atom->v[i][d]));
+    const double cs = std::sqrt(5.0 / 3.0 * 2.0 / 3.0);
+    std::printf("walls%s: t = %.3f, max |v|/c_s = %.3e, gas z_min %.3f, z_cm %.4f -> %.4f\n",
+                gravity ? " + gravity" : "", l.eval("time"), vmax / cs, l.eval("c_zmin"), zcm0,
+                l.eval("c_zcm[3]"));
+    EXPECT_EQ(l.lmp->atom->natoms, 1000);
+    EXPECT_GT(l.eval("c_zmin"), 2.0);    // no gas particle deep in the floor
+    if (gravity) {
+      EXPECT_LT(l.eval("c_zcm[3]"), zcm0);
+    } else {
+      EXPECT_LT(vmax / cs, 0.05);
+    }
+  }
 }
 
 TEST(Hydro, FrozenParticlesNeitherMoveNorHeat)
