@@ -2288,6 +2288,9 @@ def main():
                     help="output folder (default report/out; report/out_issue in issue mode)")
     ap.add_argument("--publish", action="store_true",
                     help="copy README.md, PNGs, results.json/csv to report/<mode>/")
+    ap.add_argument("--publish-to", default=None,
+                    help="with --publish: the folder under report/ to publish to (default: the mode), "
+                         "e.g. full_hydrostatic for a full-mode run of one test")
     ap.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     ap.add_argument("--reuse", dest="reuse", action="store_const", const="strict", default=None,
                     help="reuse runs in <out>/runs whose command line, example input and LAMMPS binary are "
@@ -2413,7 +2416,7 @@ def main():
                        "n_reused": n_reused, "reused_from": origin if n_reused else None}, f, indent=1)
     print("report written: %s (%.1f s)" % (os.path.join(args.out, "README.md"), total))
     if args.publish:
-        dest = os.path.join(REPO, "report", args.mode)
+        dest = os.path.join(REPO, "report", args.publish_to or args.mode)
         os.makedirs(dest, exist_ok=True)
         for f in os.listdir(dest):
             if f.endswith(".png") or f in ("README.md", "results.json", "results.csv"):
@@ -2423,7 +2426,7 @@ def main():
         # the committed copy names no machine paths: the checkout becomes <repo>
         for f in ["README.md", "results.json", "results.csv"]:
             with open(os.path.join(args.out, f)) as src:
-                text = src.read().replace(REPO, "<repo>")
+                text = src.read().replace(os.path.abspath(args.out), "<out>").replace(REPO, "<repo>")
             with open(os.path.join(dest, f), "w") as out:
                 out.write(text)
         print("published to %s" % dest)
