@@ -114,6 +114,7 @@ class FixHypDiffDiffusion : public Fix {
     double geom;      // Eq. 11 geometric factor
   };
   std::vector<PairRecord> pairs;
+  std::vector<int> cand_j;        // scratch: the interacting neighbours of one atom
   std::vector<int> pair_first, pair_num;
   std::vector<double> pmass;      // masses of local + ghost atoms, with the pair list
   bigint pairs_geometry = -1;     // pair->geometry_evaluations the list was built from

@@ -376,22 +376,25 @@ void PairHypDiff::density_pass()
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
     const int jnum = list->numneigh[i];
-    rbuf.resize(jnum);
-    mbuf.resize(jnum);
-    jbuf.resize(jnum);
+    rbuf.resize(jnum + 1);
+    mbuf.resize(jnum + 1);
+    jbuf.resize(jnum + 1);
     int n = 0;
+    // branch-free compaction (whether a candidate is inside is unpredictable: a branch there
+    // mispredicts for a good part of the list), then the square roots in one loop
     auto gather = [&](double rsq_max) {
       n = 0;
+      const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
       for (int jj = 0; jj < jnum; ++jj) {
         const int j = jlist[jj] & NEIGHMASK;
-        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
         const double rsq = dx * dx + dy * dy + dz * dz;
-        if (rsq < rsq_max) {
-          rbuf[n] = std::sqrt(rsq);
-          jbuf[n] = j;
-          mbuf[n++] = mass_of(j);
-        }
+        rbuf[n] = rsq;
+        jbuf[n] = j;
+        n += rsq < rsq_max;
       }
+      for (int k = 0; k < n; ++k) rbuf[k] = std::sqrt(rbuf[k]);
+      for (int k = 0; k < n; ++k) mbuf[k] = mass_of(jbuf[k]);
     };
     auto solve = [&](double h_limit) {
       if (hdef == HDef::SMOOTH)
@@ -427,15 +430,22 @@ void PairHypDiff::density_pass()
     hiter[i] = hr.bisected ? -hr.iterations : hr.iterations;
     // keep the particles inside the support: every later pass over i's own support uses them
     const double H = 2.0 * hr.h;
-    support_first[i] = static_cast<int>(support_j.size());
+    const std::size_t base = support_j.size();
+    support_first[i] = static_cast<int>(base);
+    support_j.resize(base + n);
+    support_r.resize(base + n);
     int inside = 0;
-    for (int k = 0; k < n; ++k)
-      if (rbuf[k] < H) {
-        support_j.push_back(jbuf[k]);
-        support_r.push_back(rbuf[k]);
-        rbuf[inside] = rbuf[k];
-        mbuf[inside++] = mbuf[k];
-      }
+    for (int k = 0; k < n; ++k) {    // branch-free compaction, as in gather()
+      const double r = rbuf[k];
+      const double m = mbuf[k];
+      support_j[base + inside] = jbuf[k];
+      support_r[base + inside] = r;
+      rbuf[inside] = r;
+      mbuf[inside] = m;
+      inside += r < H;
+    }
+    support_j.resize(base + inside);
+    support_r.resize(base + inside);
     support_num[i] = inside;
     ncount[i] = inside;
     rho[i] = density_sum(kernel, rbuf.data(), mbuf.data(), inside, mass_of(i), hr.h, f_self);

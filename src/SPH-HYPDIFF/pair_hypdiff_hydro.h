@@ -65,6 +65,7 @@ class PairHypDiffHydro : public PairHypDiff {
   double *ustate = nullptr;     // u used by the force pass (local + ghost)
   double **vgrad = nullptr;     // M_i (9, row-major dv_a/dx_b) and Balsara f_i (local + ghost)
   std::vector<double> pres, csnd;    // P and c_s of local + ghost atoms
+  std::vector<int> pair_j;           // the interacting neighbours of one atom (force pass)
   int hydro_stage = 0;          // 0: engine stages; 1: state; 2: gradients
   void grow_hydro();
 };
