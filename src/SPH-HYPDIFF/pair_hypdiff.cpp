@@ -417,8 +417,10 @@ void PairHypDiff::density_pass()
       found = hr.status == HStatus::CONVERGED;
     }
     if (!found) {
+      const int window_iterations = hr.iterations;    // 0 when no window was tried
       gather(cutsq_all);
       hr = solve(h_max);
+      hr.iterations += window_iterations;    // compute hypdiff/atom hiter counts both
     }
     if (hr.status == HStatus::NEED_LARGER_CUTOFF) {
       if (!bad_cut) bad_cut = tag[i], need_h = hr.h_needed;
