@@ -38,19 +38,19 @@ VARIANTS = [("sph", "no"), ("sph", "yes"), ("lesph", "no"), ("lesph", "yes")]
 BEST = ("lesph", "yes")
 # slab resolutions of the no-reconstruction variants in quick mode (the recon variants get 8, 16, 32)
 SLAB_RES_QUICK_NO = [8, 16, 32]
-# Sod nx of all four variants in quick mode, and the nx run for LESPH + recon only (nx = 128 for
-# all four variants would add about 3 single-core minutes and push quick past 15 min)
-SOD_NX_QUICK = [32, 64]
-SOD_NX_QUICK_BEST_EXTRA = [128]
+# Sod nx of all four variants in quick mode (three resolutions each, as tests.md asks; nx = 128
+# costs 35-60 s a run since session 3), and extra nx for LESPH + recon only (none now)
+SOD_NX_QUICK = [32, 64, 128]
+SOD_NX_QUICK_BEST_EXTRA = []
 # Sedov variants (SPH, LESPH, LESPH + recon) and the fixed injection radius of the N = 32 runs
 # (2 h0 at N = 16, the default radius there; the default 2 h0 at N = 32 costs >= 8 min a run)
 SEDOV_VARIANTS = [("sph", "no"), ("lesph", "no"), ("lesph", "yes")]
 SEDOV_RINJ_ABS = "0.155"
 # hydrostatic atmosphere runs: (nx, gradient, recon, conduct, extra -var settings). A run to the
-# input's tend (5 t_buoy, ~3700 steps at nx = 8) costs 80-130 s here; two of them would take quick
-# past 15 min, so quick runs SPH and LESPH + recon to 2 t_buoy (tend 3.4641016 < 2 sqrt(3))
-HS_TEND_QUICK = "3.4641016"
-HS_QUICK = [(8, g, r, "0", {"tend": HS_TEND_QUICK}) for g, r in (("sph", "no"), BEST)]
+# input's tend (5 t_buoy, ~3700 steps at nx = 8) costs 38-55 s here since the half-list force pass
+# (session 3), so quick runs all four variants to 5 t_buoy (tests.md §5; ~100 s wall on 2 cores);
+# full adds conduction
+HS_QUICK = [(8, g, r, "0", {}) for g, r in VARIANTS]
 HS_FULL = [(8, g, r, "0", {}) for g, r in VARIANTS] + [(8, "lesph", "yes", "1", {})]
 HS_SMOKE = [(8, "lesph", "yes", "0", {"tend": "1.7320508"})]
 
