@@ -450,20 +450,7 @@ void FixHypDiffDiffusion::build_pair_list()
     pair_first[i] = static_cast<int>(pairs.size());
     if (!(mask[i] & groupbit)) continue;
     const Mat3 Ci = unpack_symmetric(pair->cmat[i]);
-    const int *jlist = list->firstneigh[i];
-    const int jnum = list->numneigh[i];
-    // the pair test on r^2 first (most of the skin-inflated list lies outside max(H_i, H_j)),
-    // by branch-free compaction: the test is unpredictable, the record work below is not
-    cand_j.resize(jnum + 1);
-    int ncand = 0;
-    for (int jj = 0; jj < jnum; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const double Hpair = 2.0 * std::max(h[i], h[j]);
-      cand_j[ncand] = j;
-      ncand += (rsq < Hpair * Hpair) & (rsq > 0.0) & ((mask[j] & groupbit) != 0);
-    }
+    const int ncand = pair->interacting_neighbours(i, list, cand_j, groupbit);
     for (int k = 0; k < ncand; ++k) {
       const int j = cand_j[k];
       const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);

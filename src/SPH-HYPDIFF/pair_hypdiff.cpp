@@ -455,12 +455,12 @@ void PairHypDiff::density_pass()
       if (!bad_rho) bad_rho = tag[i], bad_rho_val = rho[i];
   }
 
-  {
+  if (cut_auto) {    // the largest support only matters for the growth of cutoff auto
     double local = 0.0;
     for (int ii = 0; ii < list->inum; ++ii) local = std::max(local, 2.0 * h[list->ilist[ii]]);
     MPI_Allreduce(&local, &support_max, 1, MPI_DOUBLE, MPI_MAX, world);
     const double trigger = 1.0 + 0.5 * (growth_factor(cut_auto_factor) - 1.0);
-    grow_pending = cut_auto && support_max * trigger > cut_global;
+    grow_pending = support_max * trigger > cut_global;
   }
   HypDiffUtil::error_if_bad_atom(lmp, bad_rho, bad_rho_val, "pair hypdiff",
                                  "has a non-finite position, h or density: rho =");
@@ -506,6 +506,27 @@ void PairHypDiff::geometry_pass()
 }
 
 /* ---------------------------------------------------------------------- */
+
+int PairHypDiff::interacting_neighbours(int i, const NeighList *l, std::vector<int> &out,
+                                        int groupbit) const
+{
+  double **x = atom->x;
+  const double *h = fluid->h();
+  const int *mask = atom->mask;
+  const int *jlist = l->firstneigh[i];
+  const int jnum = l->numneigh[i];
+  out.resize(jnum + 1);
+  int n = 0;
+  for (int jj = 0; jj < jnum; ++jj) {
+    const int j = jlist[jj] & NEIGHMASK;
+    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const double Hpair = 2.0 * std::max(h[i], h[j]);
+    out[n] = j;
+    n += (rsq < Hpair * Hpair) & (rsq > 0.0) & (groupbit == 0 || (mask[j] & groupbit) != 0);
+  }
+  return n;
+}
 
 void PairHypDiff::difference_gradient(const double *f, int groupbit, bool corrected,
                                       double **grad) const

@@ -61,7 +61,8 @@ class PairHypDiff : public Pair {
   int *fallback = nullptr;    // 1 where C_i = I was used because C_i^-1 was ill-conditioned
   bigint last_compute_step = -1;    // timestep of the last compute() (valid results)
   bigint geometry_evaluations = 0;  // how many times passes 1-2 ran (static mode: once per run)
-  double support_max = 0.0;          // largest support 2h_i of the last density pass (all ranks)
+  double support_max = 0.0;          // largest support 2h_i (all ranks): at init, and after every
+                                     // density pass with cutoff auto
   // cutoff auto: set by the density pass when the largest support has used half of the cutoff's
   // margin; fix hypdiff/fluid then forces a reneighbouring and calls grow_cutoff()
   bool grow_pending = false;
@@ -89,6 +90,12 @@ class PairHypDiff : public Pair {
   // Calls f(j, r_ij, r) for every neighbour j of local atom i with 0 < r < H, r_ij = x_i - x_j.
   // Every neighbour pass of the package is built on this one traversal.
   template <class F> void for_each_in_support(int i, double H, F &&f) const;
+  // The neighbours j of local atom i in list l that interact with it, 0 < r_ij < max(H_i, H_j)
+  // (the symmetric pair passes: hydro forces, diffusion), optionally only those in groupbit;
+  // written to out, their number returned. Branch-free compaction: whether a candidate of the
+  // skin-inflated list is inside is unpredictable, a branch there mispredicts.
+  int interacting_neighbours(int i, const class NeighList *l, std::vector<int> &out,
+                             int groupbit = 0) const;
   // The same for H = 2 h_i, from the support list the density pass keeps (no search of the
   // skin-inflated neighbour list, no square roots).
   template <class F> void for_each_in_own_support(int i, F &&f) const;

@@ -198,20 +198,7 @@ void PairHypDiffHydro::force_pass(int, int)
     const double fi = need_grad ? vgrad[i][9] : 1.0;
     Vec3 force_i = Vec3::Zero();
     double du_i = 0.0;
-    const int *jlist = half_list->firstneigh[i];
-    const int jnum = half_list->numneigh[i];
-    // the interacting pairs (0 < r < max(H_i, H_j)) first, by branch-free compaction: the test
-    // is unpredictable over the skin-inflated list, the pair work below is not
-    pair_j.resize(jnum + 1);
-    int npair = 0;
-    for (int jj = 0; jj < jnum; ++jj) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const double Hpair = 2.0 * std::max(hi, h[j]);
-      pair_j[npair] = j;
-      npair += (rsq < Hpair * Hpair) & (rsq > 0.0);
-    }
+    const int npair = interacting_neighbours(i, half_list, pair_j);
     for (int k = 0; k < npair; ++k) {
       const int j = pair_j[k];
       const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
