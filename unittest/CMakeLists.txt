@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-foreach(t kernel density geometry exact limiter diffusion hydro)
+foreach(t kernel density geometry exact limiter diffusion hydro mhd)
   add_executable(test_${t} test_${t}.cpp)
   target_link_libraries(test_${t} PRIVATE sphhypdiff_physics GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${t} PRIVATE SPH_HYPDIFF_POTENTIALS="${SPH_HYPDIFF_POTENTIALS}"
@@ -12,7 +12,7 @@ foreach(t kernel density geometry exact limiter diffusion hydro)
   add_test(NAME unit_${t} COMMAND test_${t})
 endforeach()
 
-foreach(t foundation diffusion hydro)
+foreach(t foundation diffusion hydro mhd)
   add_executable(test_lammps_${t} test_lammps_${t}.cpp lmp_main.cpp)
   target_link_libraries(test_lammps_${t} PRIVATE lammps GTest::gtest MPI::MPI_CXX)
   target_compile_definitions(test_lammps_${t} PRIVATE SPH_HYPDIFF_TEST_DATA="${TEST_DATA}")

@@ -26,7 +26,7 @@ class ComputeHypDiffAtom : public Compute {
   void compute_peratom() override;
   double memory_usage() override;
 
-  enum Field { NNGB, COUNT, COND, FALLBACK, HITER, C11, C22, C33, C12, C13, C23 };
+  enum Field { NNGB, COUNT, COND, FALLBACK, HITER, C11, C22, C33, C12, C13, C23, DIVB, DIVB_RAW };
 
  private:
   std::vector<Field> fields;

@@ -95,7 +95,7 @@ void ComputeHypDiffGradient::compute_peratom()
     const double *src = atom->dvector[index];
     for (int i = 0; i < atom->nlocal; ++i) field[i] = src[i];
     comm->forward_comm(this);
-    pair->difference_gradient(field, groupbit, corrected, out);
+    pair->difference_gradient(field, groupbit, corrected, out ? out[0] : nullptr, size_peratom_cols);
   }
 }
 

@@ -18,7 +18,6 @@
 #include "neighbor.h"
 #include "output.h"
 #include "pair_hypdiff.h"
-#include "pair_hypdiff_hydro.h"
 #include "update.h"
 #include "variable.h"
 
@@ -287,9 +286,9 @@ void FixHypDiffDiffusion::init()
   fluid = dynamic_cast<FixHypDiffFluid *>(fluids[0]);
   pair = HypDiffUtil::find_engine(lmp, "fix hypdiff/diffusion");
   lesph = pair->gradient == PairHypDiff::Gradient::LESPH;
-  // the sound speed of Eq. 12 is the gas's: take the hydro pair's gamma unless given
-  if (!gamma_given)
-    if (auto *hydro = dynamic_cast<PairHypDiffHydro *>(pair)) gamma = hydro->gamma;
+  // the sound speed of Eq. 12 is the gas's: take the gamma of the style that defines the gas
+  // (pair hypdiff/hydro) unless given
+  if (!gamma_given && fluid->gas_gamma() > 0.0) gamma = fluid->gas_gamma();
   // LESPH pair gradients need C_j of ghosts; an SPH run with the linear-exact reconstruction
   // gradient needs C_i computed although the operators do not use it
   if (lesph) pair->ghost_cmat_requested = true;
@@ -449,7 +448,7 @@ void FixHypDiffDiffusion::build_pair_list()
     const int i = list->ilist[ii];
     pair_first[i] = static_cast<int>(pairs.size());
     if (!(mask[i] & groupbit)) continue;
-    const Mat3 Ci = unpack_symmetric(pair->cmat[i]);
+    const double *Ci = pair->cmat[i];
     const int ncand = pair->interacting_neighbours(i, list, cand_j, groupbit);
     for (int k = 0; k < ncand; ++k) {
       const int j = cand_j[k];
@@ -460,15 +459,9 @@ void FixHypDiffDiffusion::build_pair_list()
       const double wri = kernel.dw_dr(r, h[i]) / r;
       const double wrj = kernel.dw_dr(r, h[j]) / r;
       const Vec3 gi = wri * rij, gj = wrj * rij;    // grad_i W(h_i), grad_i W(h_j)
-      Vec3 gf = gi, gbar;
-      if (lesph) {
-        const Mat3 Cj = unpack_symmetric(pair->cmat[j]);
-        gf = Ci * gi;
-        // written symmetrically so that the pair (j, i) gets exactly -gbar
-        gbar = 0.5 * (Ci * gi + Cj * gj);
-      } else {
-        gbar = 0.5 * (gi + gj);
-      }
+      // Eq. 8: C_i grad_i W(h_i); Eq. 6: the package's pair gradient (hydro and MHD use the same)
+      const Vec3 gf = pair_gradient(lesph, wri, Ci, 0.0, Ci, rij);
+      const Vec3 gbar = pair_gradient(lesph, 0.5 * wri, Ci, 0.5 * wrj, pair->cmat[j], rij);
       const double hbar = 0.5 * (h[i] + h[j]);
       for (int d = 0; d < 3; ++d) p.rij[d] = rij(d), p.gf[d] = gf(d), p.gbar[d] = gbar(d);
       p.w_r = wri;

@@ -25,6 +25,7 @@ FixStyle(hypdiff/diffusion,FixHypDiffDiffusion);
 
 #include "fix.h"
 #include "hypdiff_diffusion.h"
+#include "hypdiff_physics.h"
 
 #include <limits>
 #include <string>
@@ -32,7 +33,7 @@ FixStyle(hypdiff/diffusion,FixHypDiffDiffusion);
 
 namespace LAMMPS_NS {
 
-class FixHypDiffDiffusion : public Fix {
+class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
  public:
   FixHypDiffDiffusion(class LAMMPS *, int, char **);
   ~FixHypDiffDiffusion() override;
@@ -52,6 +53,8 @@ class FixHypDiffDiffusion : public Fix {
 
   // largest stable step of this channel (global), as set at the last pass A (inf before)
   double dt_limit() const;
+  // HypDiff::FluidPhysics: the channel's step limit enters fix hypdiff/fluid's step (dt auto)
+  double step_limit_local() const override { return dt_limit_local; }
   bool dtreset = false;
 
   enum class Mode { HYPERBOLIC, PARABOLIC };

@@ -9,11 +9,11 @@
 #include "domain.h"
 #include "error.h"
 #include "hypdiff_lmp_util.h"
-#include "fix_hypdiff_diffusion.h"
+#include "hypdiff_physics.h"
 #include "force.h"
 #include "modify.h"
 #include "output.h"
-#include "pair_hypdiff_hydro.h"
+#include "pair_hypdiff.h"
 #include "update.h"
 
 #include <limits>
@@ -80,6 +80,10 @@ FixHypDiffFluid::~FixHypDiffFluid()
 {
   if (owns_state && id_state && modify->get_fix_by_id(id_state)) modify->delete_fix(id_state);
   if (id_kdk && modify->get_fix_by_id(id_kdk)) modify->delete_fix(id_kdk);
+  for (const auto &fld : fields) {
+    if (!fld.fix_value.empty() && modify->get_fix_by_id(fld.fix_value)) modify->delete_fix(fld.fix_value);
+    if (!fld.fix_kdk.empty() && modify->get_fix_by_id(fld.fix_kdk)) modify->delete_fix(fld.fix_kdk);
+  }
   delete[] id_state;
   delete[] id_kdk;
 }
@@ -131,6 +135,10 @@ void FixHypDiffFluid::post_constructor()
     if (index_upred < 0 || index_vpred < 0 || index_ulast < 0 || index_vlast < 0)
       error->all(FLERR, "fix hypdiff/fluid integrate: could not create d_upred, d2_vpred, d_ulast, d2_vlast");
   }
+  // u is the first evolved field; its predicted and last values live in <ID>_KDK
+  EvolvedField fu;
+  fu.name = "u";
+  fields.push_back(fu);
   int *index[3] = {&index_u, &index_rho, &index_h};
   const char *names[3] = {"u", "rho", "h"};
   for (int k = 0; k < 3; ++k) {
@@ -139,6 +147,120 @@ void FixHypDiffFluid::post_constructor()
       error->all(FLERR, "fix hypdiff/fluid: d_{} must be a per-atom double vector (fix {})", names[k],
                  id_state);
   }
+}
+
+/* ----------------------------------------------------------------------
+   the registry of evolved fields (see the header)
+------------------------------------------------------------------------- */
+
+int FixHypDiffFluid::declare_field(const std::string &name, int ncomp)
+{
+  if (ncomp < 1) error->all(FLERR, "fix hypdiff/fluid: field {} needs at least one component", name);
+  const int known = field_index(name);
+  if (known >= 0) {
+    if (fields[known].ncomp != ncomp)
+      error->all(FLERR, "fix hypdiff/fluid: field {} declared with {} and {} components", name,
+                 fields[known].ncomp, ncomp);
+    return known;
+  }
+  EvolvedField fld;
+  fld.name = name;
+  fld.ncomp = ncomp;
+  const std::string prop = ncomp == 1 ? "d_" + name : fmt::format("d2_{} {}", name, ncomp);
+  const std::string shown = ncomp == 1 ? "d_" + name : "d2_" + name;
+  int flag, cols;
+  if (atom->find_custom(name.c_str(), flag, cols) >= 0) {
+    // defined by the user (before read_data, so that a data file carries it): reuse it
+    if (flag != 1 || cols != (ncomp == 1 ? 0 : ncomp))
+      error->all(FLERR, "fix hypdiff/fluid: custom per-atom property {} exists but is not a per-atom "
+                 "double {} (define it as 'fix ID all property/atom {} ghost yes')", shown,
+                 ncomp == 1 ? "vector" : fmt::format("array with {} columns", ncomp), prop);
+  } else {
+    fld.fix_value = fmt::format("{}_{}", id, name);
+    modify->add_fix(fmt::format("{} all property/atom {} ghost yes", fld.fix_value, prop));
+  }
+  if (integrate) {
+    // the predicted and last values travel with the atoms (re-created with the same ID on restart)
+    fld.fix_kdk = fmt::format("{}_KDK_{}", id, name);
+    if (!modify->get_fix_by_id(fld.fix_kdk)) {
+      const std::string copies = ncomp == 1 ? fmt::format("d_{0}pred d_{0}last", name)
+                                            : fmt::format("d2_{0}pred {1} d2_{0}last {1}", name, ncomp);
+      modify->add_fix(fmt::format("{} all property/atom {}", fld.fix_kdk, copies));
+    } else {
+      fld.fix_kdk.clear();    // the user's (or a restart's re-issued) fix: not ours to delete
+    }
+  }
+  fields.push_back(fld);
+  resolve_field_indices();
+  return static_cast<int>(fields.size()) - 1;
+}
+
+int FixHypDiffFluid::field_index(const std::string &name) const
+{
+  for (size_t k = 0; k < fields.size(); ++k)
+    if (fields[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+// the custom indices of every declared field; an internal fix deleted by the user is an error
+// (not a crash) at the next init
+void FixHypDiffFluid::resolve_field_indices()
+{
+  // fields[0] is u: d_u in <ID>_STATE, its copies d_upred, d_ulast in <ID>_KDK (post_constructor)
+  for (size_t k = 1; k < fields.size(); ++k) {
+    auto &fld = fields[k];
+    int flag, cols;
+    const int want_cols = fld.ncomp == 1 ? 0 : fld.ncomp;
+    auto find = [&](const std::string &nm, bool needed) {
+      const int k = atom->find_custom(nm.c_str(), flag, cols);
+      if (needed && (k < 0 || flag != 1 || cols != want_cols))
+        error->all(FLERR, "fix hypdiff/fluid {}: per-atom field {}{} is missing (was an internal fix "
+                   "property/atom of the fluid deleted?)", id, fld.ncomp == 1 ? "d_" : "d2_", nm);
+      return k;
+    };
+    fld.index = find(fld.name, true);
+    if (integrate) {
+      fld.index_pred = find(fld.name + "pred", true);
+      fld.index_last = find(fld.name + "last", true);
+    }
+  }
+}
+
+double *FixHypDiffFluid::flat(int index, int ncomp) const
+{
+  if (index < 0) return nullptr;
+  if (ncomp == 1) return atom->dvector[index];
+  double **a = atom->darray[index];
+  return a ? a[0] : nullptr;
+}
+double *FixHypDiffFluid::field_values(int k) const { return flat(fields[k].index, fields[k].ncomp); }
+double *FixHypDiffFluid::field_predicted(int k) const { return flat(fields[k].index_pred, fields[k].ncomp); }
+double *FixHypDiffFluid::field_last(int k) const { return flat(fields[k].index_last, fields[k].ncomp); }
+
+// every style of the scene that implements the physics interface: the pair and the fixes
+void FixHypDiffFluid::collect_physics()
+{
+  physics.clear();
+  if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(force->pair)) physics.push_back(p);
+  for (auto *fx : modify->get_fix_list())
+    if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(fx)) physics.push_back(p);
+}
+
+void FixHypDiffFluid::gather_rates()
+{
+  rates.assign(fields.size(), nullptr);
+  for (size_t k = 0; k < fields.size(); ++k)
+    for (auto *p : physics)
+      if (const double *r = p->field_rate(fields[k].name)) {
+        rates[k] = r;
+        break;
+      }
+}
+
+double FixHypDiffFluid::gas_gamma() const
+{
+  if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(force->pair)) return p->gas_gamma();
+  return 0.0;
 }
 
 double *FixHypDiffFluid::u() const { return atom->dvector[index_u]; }
@@ -156,18 +278,30 @@ void FixHypDiffFluid::init()
   check_masses();
   if (integrate && utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix hypdiff/fluid integrate yes does not support run_style respa");
+  fields[0].index = index_u, fields[0].index_pred = index_upred, fields[0].index_last = index_ulast;
+  resolve_field_indices();
+  collect_physics();
   if (integrate) {
-    // The force pass uses the predicted v, u of the step. At the start of a run they are kept
-    // where v and u are still exactly what the last step left (a continued run, or a restart:
-    // the property/atom restores them), so that runs continue exactly; anywhere else (new
-    // atoms, velocity or set commands since) they start from the current v and u.
+    // The force pass uses the predicted v and fields of the step. At the start of a run they are
+    // kept where v and every field are still exactly what the last step left (a continued run,
+    // or a restart: the property/atom restores them), so that runs continue exactly; anywhere
+    // else (new atoms, velocity or set commands since) they start from the current values.
     double **v = atom->v, **vp = vpred(), **vl = atom->darray[index_vlast];
-    double *uu = u(), *up = upred(), *ul = atom->dvector[index_ulast];
     for (int i = 0; i < atom->nlocal; ++i) {
-      const bool same = v[i][0] == vl[i][0] && v[i][1] == vl[i][1] && v[i][2] == vl[i][2] && uu[i] == ul[i];
+      bool same = v[i][0] == vl[i][0] && v[i][1] == vl[i][1] && v[i][2] == vl[i][2];
+      for (size_t k = 0; k < fields.size() && same; ++k) {
+        const int nc = fields[k].ncomp;
+        const double *val = field_values(k), *last = field_last(k);
+        for (int c = 0; c < nc; ++c) same = same && val[i * nc + c] == last[i * nc + c];
+      }
       if (same) continue;
       for (int d = 0; d < 3; ++d) vp[i][d] = v[i][d];
-      up[i] = uu[i];
+      for (size_t k = 0; k < fields.size(); ++k) {
+        const int nc = fields[k].ncomp;
+        const double *val = field_values(k);
+        double *pred = field_predicted(k);
+        for (int c = 0; c < nc; ++c) pred[i * nc + c] = val[i * nc + c];
+      }
     }
   }
 }
@@ -179,61 +313,68 @@ void FixHypDiffFluid::setup(int)
 }
 
 /* ----------------------------------------------------------------------
-   KDK leapfrog (physics.md §3/§4.2). The force pass of this step sees x^{n+1} and the
-   predicted v^{n+1} = v^{n+1/2} + dt/2 a^n, u^{n+1} = u^{n+1/2} + dt/2 (du/dt)^n.
+   KDK leapfrog (physics.md §3/§4.2) of x, v and every declared field q with the rate the
+   physics styles give (none: q is only carried). The force pass of this step sees x^{n+1} and
+   the predicted v^{n+1} = v^{n+1/2} + dt/2 a^n, q^{n+1} = q^{n+1/2} + dt/2 (dq/dt)^n.
 ------------------------------------------------------------------------- */
-
-namespace {
-const double *hydro_dudt(LAMMPS *lmp)
-{
-  auto *pair = dynamic_cast<PairHypDiffHydro *>(lmp->force->pair);
-  return pair ? pair->dudt_hydro : nullptr;
-}
-}    // namespace
 
 void FixHypDiffFluid::initial_integrate(int)
 {
   double **x = atom->x, **v = atom->v, **f = atom->f;
-  double *uu = u(), *up = upred();
   double **vp = vpred();
-  const double *dudt = hydro_dudt(lmp);
   const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
   const double dt = update->dt, dth = 0.5 * dt;
-  for (int i = 0; i < atom->nlocal; ++i) {
+  for (int i = 0; i < nlocal; ++i) {
     if (mask[i] & groupbit) {
       const double dtfm = dth / (atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]);
-      const double du = dudt ? dth * dudt[i] : 0.0;
       for (int d = 0; d < 3; ++d) {
         v[i][d] += dtfm * f[i][d];
         x[i][d] += dt * v[i][d];
         vp[i][d] = v[i][d] + dtfm * f[i][d];
       }
-      uu[i] += du;
-      up[i] = uu[i] + du;
     } else {
       for (int d = 0; d < 3; ++d) vp[i][d] = v[i][d];
-      up[i] = uu[i];
     }
+  }
+  gather_rates();
+  for (size_t k = 0; k < fields.size(); ++k) {
+    const int nc = fields[k].ncomp;
+    double *val = field_values(k), *pred = field_predicted(k);
+    const double *rate = rates[k];
+    for (int i = 0; i < nlocal; ++i)
+      for (int c = i * nc; c < (i + 1) * nc; ++c) {
+        const double dq = (rate && (mask[i] & groupbit)) ? dth * rate[c] : 0.0;
+        val[c] += dq;
+        pred[c] = val[c] + dq;
+      }
   }
 }
 
 void FixHypDiffFluid::final_integrate()
 {
   double **v = atom->v, **f = atom->f;
-  double *uu = u();
-  const double *dudt = hydro_dudt(lmp);
   const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
   const double dth = 0.5 * update->dt;
   double **vl = atom->darray[index_vlast];
-  double *ul = atom->dvector[index_ulast];
-  for (int i = 0; i < atom->nlocal; ++i) {
+  for (int i = 0; i < nlocal; ++i) {
     if (mask[i] & groupbit) {
       const double dtfm = dth / (atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]);
       for (int d = 0; d < 3; ++d) v[i][d] += dtfm * f[i][d];
-      if (dudt) uu[i] += dth * dudt[i];
     }
     for (int d = 0; d < 3; ++d) vl[i][d] = v[i][d];
-    ul[i] = uu[i];
+  }
+  gather_rates();
+  for (size_t k = 0; k < fields.size(); ++k) {
+    const int nc = fields[k].ncomp;
+    double *val = field_values(k), *last = field_last(k);
+    const double *rate = rates[k];
+    for (int i = 0; i < nlocal; ++i)
+      for (int c = i * nc; c < (i + 1) * nc; ++c) {
+        if (rate && (mask[i] & groupbit)) val[c] += dth * rate[c];
+        last[c] = val[c];
+      }
   }
 }
 
@@ -271,14 +412,14 @@ void FixHypDiffFluid::pre_exchange()
 }
 
 /* ----------------------------------------------------------------------
-   global step limit: the pair Courant step, courant_force sqrt(h m/|f|) over the moving atoms,
-   and every fix hypdiff/diffusion's limit
+   global step limit: courant_force sqrt(h m/|f|) over the moving atoms and the limit of every
+   physics style of the scene (the pair's Courant step, each diffusion channel's)
 ------------------------------------------------------------------------- */
 
 double FixHypDiffFluid::step_limit()
 {
   double dt = std::numeric_limits<double>::infinity();
-  if (auto *pair = dynamic_cast<PairHypDiffHydro *>(force->pair)) dt = pair->dt_courant_local;
+  for (auto *p : physics) dt = std::min(dt, p->step_limit_local());
   double **f = atom->f;
   const double *hh = h();
   const int *mask = atom->mask;
@@ -290,8 +431,6 @@ double FixHypDiffFluid::step_limit()
   }
   double all;
   MPI_Allreduce(&dt, &all, 1, MPI_DOUBLE, MPI_MIN, world);
-  for (auto *fx : modify->get_fix_by_style("^hypdiff/diffusion$"))
-    all = std::min(all, dynamic_cast<FixHypDiffDiffusion *>(fx)->dt_limit());
   dt_last = all;
   return all;
 }

@@ -13,6 +13,13 @@ FixStyle(hypdiff/fluid,FixHypDiffFluid);
 
 #include "fix.h"
 
+#include <string>
+#include <vector>
+
+namespace HypDiff {
+class FluidPhysics;
+}
+
 namespace LAMMPS_NS {
 
 class FixHypDiffFluid : public Fix {
@@ -54,6 +61,24 @@ class FixHypDiffFluid : public Fix {
   }
   bool auto_timestep() const { return integrate && dt_auto; }
 
+  // ---- the registry of evolved per-atom fields (hypdiff_physics.h) ----
+  // A physics style declares each field it evolves when it is defined (before read_data, set or
+  // a restart's values are needed): d_<name> (ncomp 1) or d2_<name> (ncomp columns), created in
+  // a fix property/atom <fix-ID>_<name> unless a user defined it already (then it is reused:
+  // a data file can carry it), and, with integrate yes, its predicted and last values
+  // d(2)_<name>pred, d(2)_<name>last in fix property/atom <fix-ID>_KDK_<name>. The KDK, the
+  // continuation of runs and restarts, and migration then work on every declared field alike.
+  // u is always the first entry (its copies live in <fix-ID>_KDK with the velocity's).
+  // Returns the field's position in the registry.
+  int declare_field(const std::string &name, int ncomp);
+  int field_index(const std::string &name) const;    // -1 if not declared
+  double *field_values(int k) const;    // flat, ncomp per atom (local + ghost)
+  double *field_predicted(int k) const;
+  double *field_last(int k) const;
+  int field_ncomp(int k) const { return fields[k].ncomp; }
+  // the adiabatic index of the gas (from the physics style that defines it), 0 if none
+  double gas_gamma() const;
+
  private:
   bool integrate = false;
   bool dt_auto = true;         // integrate yes: step from the Courant and force limits (and diffusion)
@@ -65,6 +90,19 @@ class FixHypDiffFluid : public Fix {
   char *id_kdk = nullptr;
   double step_limit();         // collective
   void reset_timestep(double dt);
+  struct EvolvedField {
+    std::string name;
+    int ncomp = 1;
+    int index = -1, index_pred = -1, index_last = -1;    // atom custom indices
+    std::string fix_value, fix_kdk;    // internal property/atom fixes ("" where not ours)
+  };
+  std::vector<EvolvedField> fields;
+  std::vector<HypDiff::FluidPhysics *> physics;    // found at init: the pair and fixes
+  std::vector<const double *> rates;               // per field, from the physics (nullptr: none)
+  void collect_physics();
+  void gather_rates();
+  double *flat(int index, int ncomp) const;
+  void resolve_field_indices();
   char *id_state = nullptr;    // ID of the internal fix property/atom
   bool owns_state = false;     // false when the user defined it (before read_data)
   void check_masses();

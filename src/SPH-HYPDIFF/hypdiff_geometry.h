@@ -94,6 +94,24 @@ inline Vec3 symmetric_combination_times(double a, const double *A, double b, con
               xz * r(0) + yz * r(1) + zz * r(2));
 }
 
+// The antisymmetric pair gradient gbar_ij of every pair term of the package (hydro forces and
+// du/dt, the diffusion divergence, the MHD induction and stress), one function for all:
+//   SPH  : gbar = [grad_i W(h_i) + grad_i W(h_j)]/2            = (w_i + w_j) r_ij
+//   LESPH: gbar = [C_i grad_i W(h_i) + C_j grad_i W(h_j)]/2    = (w_i C_i + w_j C_j) r_ij
+// with w_i = W'(r_ij, h_i)/(2 r_ij), w_j = W'(r_ij, h_j)/(2 r_ij) and C packed symmetric. Written
+// symmetrically in (i, j), so the pair (j, i) gets exactly -gbar (momentum conserved to round-off).
+template <bool LESPH>
+inline Vec3 pair_gradient(double w_i, const double *C_i, double w_j, const double *C_j, const Vec3 &rij)
+{
+  if constexpr (LESPH) return symmetric_combination_times(w_i, C_i, w_j, C_j, rij);
+  else return Vec3((w_i + w_j) * rij);
+}
+inline Vec3 pair_gradient(bool lesph, double w_i, const double *C_i, double w_j, const double *C_j,
+                          const Vec3 &rij)
+{
+  return lesph ? pair_gradient<true>(w_i, C_i, w_j, C_j, rij) : pair_gradient<false>(w_i, C_i, w_j, C_j, rij);
+}
+
 }    // namespace HypDiff
 
 #endif

@@ -528,42 +528,70 @@ int PairHypDiff::interacting_neighbours(int i, const NeighList *l, std::vector<i
   return n;
 }
 
-void PairHypDiff::difference_gradient(const double *f, int groupbit, bool corrected,
-                                      double **grad) const
+void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int groupbit,
+                                  bool corrected) const
 {
+  int ntot = 0;
+  for (int k = 0; k < nfields; ++k) ntot += fields[k].ncomp;
+  if (ntot > MAX_GRADIENT_COMPONENTS)
+    error->one(FLERR, "pair_style {}: gradient pass over {} components (at most {})", force->pair_style,
+               ntot, MAX_GRADIENT_COMPONENTS);
   const int *mask = atom->mask;
   const double *h = fluid->h();
   const double *rho = fluid->rho();
+  double acc[3 * MAX_GRADIENT_COMPONENTS], fi[MAX_GRADIENT_COMPONENTS];
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
-    if (!(mask[i] & groupbit)) continue;
-    Vec3 g = Vec3::Zero();
+    if (groupbit && !(mask[i] & groupbit)) continue;
+    for (int c = 0, o = 0; c < nfields; ++c)
+      for (int a = 0; a < fields[c].ncomp; ++a) fi[o++] = fields[c].value[i * fields[c].ncomp + a];
+    for (int c = 0; c < 3 * ntot; ++c) acc[c] = 0.0;
     for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
-      add_difference_gradient(g, mass_of(j) / rho[j], f[j] - f[i], kernel.dw_dr(r, h[i]) / r, rij);
+      const double w = mass_of(j) / rho[j] * (kernel.dw_dr(r, h[i]) / r);
+      for (int c = 0, o = 0; c < nfields; ++c) {
+        const double *fj = fields[c].value + j * fields[c].ncomp;
+        for (int a = 0; a < fields[c].ncomp; ++a, ++o) {
+          const double wd = w * (fj[a] - fi[o]);
+          acc[3 * o] += wd * rij(0), acc[3 * o + 1] += wd * rij(1), acc[3 * o + 2] += wd * rij(2);
+        }
+      }
     });
-    if (corrected) g = unpack_symmetric(cmat[i]) * g;
-    grad[i][0] = g(0), grad[i][1] = g(1), grad[i][2] = g(2);
+    // each row is the gradient of one component: the correction acts on the derivative index
+    const double *C = cmat[i];
+    for (int c = 0, o = 0; c < nfields; ++c) {
+      double *out = fields[c].grad + static_cast<bigint>(i) * fields[c].grad_stride;
+      for (int a = 0; a < fields[c].ncomp; ++a, ++o) {
+        const double gx = acc[3 * o], gy = acc[3 * o + 1], gz = acc[3 * o + 2];
+        if (corrected) {
+          out[3 * a] = C[0] * gx + C[3] * gy + C[4] * gz;
+          out[3 * a + 1] = C[3] * gx + C[1] * gy + C[5] * gz;
+          out[3 * a + 2] = C[4] * gx + C[5] * gy + C[2] * gz;
+        } else {
+          out[3 * a] = gx, out[3 * a + 1] = gy, out[3 * a + 2] = gz;
+        }
+      }
+    }
   }
+}
+
+void PairHypDiff::difference_gradient(const double *f, int groupbit, bool corrected, double *grad,
+                                      int grad_stride) const
+{
+  const GradientField field{f, 1, grad, grad_stride};
+  field_gradients(&field, 1, groupbit, corrected);
 }
 
 void PairHypDiff::velocity_derivatives(double **v, int groupbit, bool corrected, double **out) const
 {
+  std::vector<double> M(9 * static_cast<size_t>(atom->nlocal));
+  const GradientField field{v ? v[0] : nullptr, 3, M.data(), 9};
+  field_gradients(&field, 1, groupbit, corrected);
   const int *mask = atom->mask;
-  const double *h = fluid->h();
-  const double *rho = fluid->rho();
-  for (int ii = 0; ii < list->inum; ++ii) {
-    const int i = list->ilist[ii];
+  for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    Mat3 M = Mat3::Zero();
-    const Vec3 vi(v[i][0], v[i][1], v[i][2]);
-    for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
-      const Vec3 dv = Vec3(v[j][0], v[j][1], v[j][2]) - vi;
-      add_difference_gradient(M, mass_of(j) / rho[j], dv, kernel.dw_dr(r, h[i]) / r, rij);
-    });
-    // rows of M are gradients of the components: the correction acts on the derivative index
-    if (corrected) M = M * unpack_symmetric(cmat[i]);
-    const Vec3 c = curl(M);
-    out[i][0] = divergence(M), out[i][1] = c(0), out[i][2] = c(1), out[i][3] = c(2);
+    const Mat3 Mi = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&M[9 * i]);
+    const Vec3 c = curl(Mi);
+    out[i][0] = divergence(Mi), out[i][1] = c(0), out[i][2] = c(1), out[i][3] = c(2);
   }
 }
 

@@ -79,9 +79,22 @@ class PairHypDiff : public Pair {
   bool ghost_cmat_requested = false;
   bool correction_requested = false;
 
-  // sum_j V_j (f_j - f_i) grad_i W_ij(h_i), times C_i if corrected, for local atoms in groupbit.
-  // f must be valid for ghosts.
-  void difference_gradient(const double *f, int groupbit, bool corrected, double **grad) const;
+  // The one gradient pass of the package, over any set of per-atom fields at once (v, B, u, ...):
+  // for each field f (ncomp components, flat: ncomp values per atom, valid for ghosts) the tensor
+  //   G_ab = sum_j V_j (f_j,a - f_i,a) d_b W_ij(h_i),  times C_i on the derivative index if corrected,
+  // row-major (3 ncomp doubles) at grad + i grad_stride, for local atoms (only those in groupbit
+  // when groupbit != 0). One neighbour traversal whatever the number of fields.
+  struct GradientField {
+    const double *value;
+    int ncomp;
+    double *grad;
+    int grad_stride;
+  };
+  static constexpr int MAX_GRADIENT_COMPONENTS = 8;
+  void field_gradients(const GradientField *fields, int nfields, int groupbit, bool corrected) const;
+  // sum_j V_j (f_j - f_i) grad_i W_ij(h_i), times C_i if corrected, for local atoms in groupbit,
+  // at grad + i grad_stride. f must be valid for ghosts.
+  void difference_gradient(const double *f, int groupbit, bool corrected, double *grad, int grad_stride) const;
   // Velocity gradient tensor; writes div v, curl v (4 columns). v must be valid for ghosts.
   void velocity_derivatives(double **v, int groupbit, bool corrected, double **out) const;
   double mass_of(int i) const { return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]; }

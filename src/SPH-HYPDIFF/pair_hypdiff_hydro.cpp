@@ -10,7 +10,9 @@
 #include "fix_hypdiff_fluid.h"
 #include "hypdiff_hydro.h"
 #include "hypdiff_lmp_util.h"
+#include "hypdiff_mhd.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
@@ -25,24 +27,44 @@ using namespace HypDiff;
 
 PairHypDiffHydro::PairHypDiffHydro(LAMMPS *lmp) : PairHypDiff(lmp)
 {
-  comm_forward = 10;
-  comm_reverse = 1;    // du/dt of ghosts
+  comm_forward = 19;    // the largest stage: M_v, Balsara f, M_B (mhd yes, recon yes)
+  comm_reverse = 4;     // du/dt (and dB/dt with mhd yes) of ghosts
+  // compute pair hypdiff/hydro: [1] thermal energy sum m u, [2] magnetic energy sum m B^2/(2 rho)
+  nextra = 2;
+  pvector = new double[nextra];
+  pvector[0] = pvector[1] = 0.0;
 }
 
 PairHypDiffHydro::~PairHypDiffHydro()
 {
+  delete[] pvector;
   memory->destroy(vstate);
   memory->destroy(ustate);
   memory->destroy(vgrad);
+  memory->destroy(bstate);
+  memory->destroy(psistate);
+  memory->destroy(bgrad);
   memory->destroy(dudt_hydro);
+  memory->destroy(dBdt);
+  memory->destroy(dpsidt);
+  memory->destroy(divb);
 }
 
 void PairHypDiffHydro::settings(int narg, char **arg)
 {
   reset_settings();
   gamma = 5.0 / 3.0, av_alpha = 1.0, av_beta = 2.0, balsara = true, recon = false, courant = 0.4;
+  mhd = false, clean = true, clean_sigma = 1.0, resist_alpha = 1.0, resist_speed = ResistSpeed::CROSS;
+  tensile = true;
   auto need = [&](int iarg, const char *kw) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, std::string("pair_style hypdiff/hydro ") + kw, error);
+  };
+  auto nonneg = [&](int iarg, const char *kw) {
+    need(iarg, kw);
+    const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (!(v >= 0.0) || !std::isfinite(v))
+      error->all(FLERR, "pair_style hypdiff/hydro {} must be finite and >= 0, is {}", kw, arg[iarg + 1]);
+    return v;
   };
   int iarg = 0;
   while (iarg < narg) {
@@ -75,10 +97,49 @@ void PairHypDiffHydro::settings(int narg, char **arg)
       courant = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(courant > 0.0)) error->all(FLERR, "pair_style hypdiff/hydro courant must be > 0");
       iarg += 2;
+    } else if (strcmp(kw, "mhd") == 0) {
+      need(iarg, kw);
+      mhd = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(kw, "clean") == 0) {
+      need(iarg, kw);
+      clean = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
+    } else if (strcmp(kw, "clean_sigma") == 0) {
+      clean_sigma = nonneg(iarg, kw);
+      iarg += 2;
+    } else if (strcmp(kw, "resist_alpha") == 0) {
+      resist_alpha = nonneg(iarg, kw);
+      iarg += 2;
+    } else if (strcmp(kw, "resist_speed") == 0) {
+      need(iarg, kw);
+      if (strcmp(arg[iarg + 1], "cross") == 0) resist_speed = ResistSpeed::CROSS;
+      else if (strcmp(arg[iarg + 1], "fast") == 0) resist_speed = ResistSpeed::FAST;
+      else
+        error->all(FLERR, "pair_style hypdiff/hydro resist_speed: unknown value '{}' (allowed: cross, fast)",
+                   arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(kw, "tensile") == 0) {
+      need(iarg, kw);
+      tensile = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      iarg += 2;
     } else
       parse_keyword(narg, arg, iarg);
   }
   finish_settings();
+  hmax = 0;    // re-issued with other fields (mhd): the per-atom arrays are re-created
+  if (mhd) {
+    // the fields MHD evolves are declared now, before set, read_data or a restart needs them
+    auto fluids = modify->get_fix_by_style("^hypdiff/fluid$");
+    if (fluids.empty())
+      error->all(FLERR, "pair_style hypdiff/hydro mhd yes: define fix hypdiff/fluid before the pair style "
+                 "(the fluid owns the evolved fields d2_B and d_psi)");
+    auto *fl = dynamic_cast<FixHypDiffFluid *>(fluids[0]);
+    if (!fl->integrating())
+      error->all(FLERR, "pair_style hypdiff/hydro mhd yes needs fix hypdiff/fluid integrate yes");
+    fl->declare_field("B", 3);
+    if (clean) fl->declare_field("psi", 1);
+  }
 }
 
 void PairHypDiffHydro::init_style()
@@ -93,10 +154,19 @@ void PairHypDiffHydro::init_style()
                "with x and v)");
   // LESPH pair gradients need C_j of ghosts
   if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
+  field_B = field_psi = -1;
+  if (mhd) {
+    field_B = fluid->field_index("B");
+    field_psi = clean ? fluid->field_index("psi") : -1;
+    if (field_B < 0 || (clean && field_psi < 0))
+      error->all(FLERR, "pair_style hypdiff/hydro mhd yes: fix hypdiff/fluid {} has no field {} (it was "
+                 "defined after the pair style: re-issue the pair_style command)", fluid->id,
+                 field_B < 0 ? "B" : "psi");
+  }
 }
 
-// the engine's passes (h, rho, C_i, velocity gradients) need every neighbour of i: the full
-// list (id 0); the force pass visits each pair once: a half list (id 1, newton on)
+// the engine's passes (h, rho, C_i, gradients) need every neighbour of i: the full list (id 0);
+// the force pass visits each pair once: a half list (id 1, newton on)
 void PairHypDiffHydro::add_neighbor_requests()
 {
   PairHypDiff::add_neighbor_requests();
@@ -108,6 +178,22 @@ void PairHypDiffHydro::init_list(int id, NeighList *ptr)
   if (id == HALF_LIST_ID) half_list = ptr;
   else
     list = ptr;
+}
+
+const double *PairHypDiffHydro::field_rate(const std::string &name) const
+{
+  if (name == "u") return dudt_hydro;
+  if (mhd && name == "B") return dBdt ? dBdt[0] : nullptr;
+  if (mhd && clean && name == "psi") return dpsidt;
+  return nullptr;
+}
+
+// per-atom results for computes (compute hypdiff/atom divb): Pair::extract, no cast needed
+void *PairHypDiffHydro::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "hypdiff_divb") == 0) return mhd ? divb : nullptr;
+  return nullptr;
 }
 
 void PairHypDiffHydro::grow_hydro()
@@ -122,82 +208,130 @@ void PairHypDiffHydro::grow_hydro()
   memory->create(ustate, hmax, "hypdiff/hydro:ustate");
   memory->create(vgrad, hmax, 10, "hypdiff/hydro:vgrad");
   memory->create(dudt_hydro, hmax, "hypdiff/hydro:dudt");
+  if (mhd) {
+    memory->destroy(bstate);
+    memory->destroy(psistate);
+    memory->destroy(bgrad);
+    memory->destroy(dBdt);
+    memory->destroy(dpsidt);
+    memory->destroy(divb);
+    memory->create(bstate, hmax, 3, "hypdiff/hydro:bstate");
+    memory->create(psistate, hmax, "hypdiff/hydro:psistate");
+    memory->create(bgrad, hmax, 9, "hypdiff/hydro:bgrad");
+    memory->create(dBdt, hmax, 3, "hypdiff/hydro:dBdt");
+    memory->create(dpsidt, hmax, "hypdiff/hydro:dpsidt");
+    memory->create(divb, hmax, "hypdiff/hydro:divb");
+  }
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   1. prepare: the predicted state of the step (fix hypdiff/fluid integrate yes) and its ghosts
+------------------------------------------------------------------------- */
 
-void PairHypDiffHydro::force_pass(int, int)
+void PairHypDiffHydro::prepare_state()
 {
-  // ev_init() ran in the engine's compute(): eflag_*/vflag_* and evflag are set
-  grow_hydro();
   const int nlocal = atom->nlocal;
-  const bool predicted = fluid->integrating();
-  {
-    double **v = predicted ? fluid->vpred() : atom->v;
-    const double *u = predicted ? fluid->upred() : fluid->u();
-    for (int i = 0; i < nlocal; ++i) {
-      vstate[i][0] = v[i][0], vstate[i][1] = v[i][1], vstate[i][2] = v[i][2];
-      ustate[i] = u[i];
+  double **v = fluid->vpred();
+  const double *u = fluid->upred();
+  for (int i = 0; i < nlocal; ++i) {
+    vstate[i][0] = v[i][0], vstate[i][1] = v[i][1], vstate[i][2] = v[i][2];
+    ustate[i] = u[i];
+  }
+  if (mhd) {
+    const double *B = fluid->field_predicted(field_B);
+    for (int i = 0; i < nlocal; ++i) bstate[i][0] = B[3 * i], bstate[i][1] = B[3 * i + 1], bstate[i][2] = B[3 * i + 2];
+    if (clean) {
+      const double *psi = fluid->field_predicted(field_psi);
+      for (int i = 0; i < nlocal; ++i) psistate[i] = psi[i];
     }
   }
-  hydro_stage = 1;
-  comm->forward_comm(this, 4);
+  hydro_stage = STAGE_STATE;
+  comm->forward_comm(this, comm_state_size());
+}
+
+/* ----------------------------------------------------------------------
+   2. gradients: one engine pass over v (and B); Balsara f_i, div B, the cleaning rate; ghosts
+------------------------------------------------------------------------- */
+
+void PairHypDiffHydro::gradient_pass()
+{
+  const bool need_vgrad = balsara || recon || (mhd && clean);
+  if (!need_vgrad && !mhd) return;
+  const bool lesph = gradient == Gradient::LESPH;
+  GradientField fields[2];
+  int nf = 0;
+  if (need_vgrad) fields[nf++] = {vstate[0], 3, vgrad[0], 10};
+  if (mhd) fields[nf++] = {bstate[0], 3, bgrad[0], 9};
+  field_gradients(fields, nf, 0, lesph);
 
   const double *h = fluid->h();
   const double *rho = fluid->rho();
-  const bool lesph = gradient == Gradient::LESPH;
-  tagint badu = 0;
-  double badval = 0.0;
-
-  // pass 2: velocity-gradient tensor and Balsara switch
-  const bool need_grad = balsara || recon;
-  if (need_grad) {
-    for (int ii = 0; ii < list->inum; ++ii) {
-      const int i = list->ilist[ii];
-      Mat3 M = Mat3::Zero();
-      const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
-      for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
-        const Vec3 dv = Vec3(vstate[j][0], vstate[j][1], vstate[j][2]) - vi;
-        add_difference_gradient(M, mass_of(j) / rho[j], dv, kernel.dw_dr(r, h[i]) / r, rij);
-      });
-      if (lesph) M = M * unpack_symmetric(cmat[i]);
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) vgrad[i][3 * a + b] = M(a, b);
-      const double c = ideal_gas_sound_speed(ustate[i], gamma);
-      vgrad[i][9] = balsara ? balsara_switch(divergence(M), curl(M).norm(), c, h[i]) : 1.0;
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const double c = ideal_gas_sound_speed(ustate[i], gamma);
+    double divv = 0.0;
+    if (need_vgrad) {
+      const Mat3 M = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(vgrad[i]);
+      divv = divergence(M);
+      vgrad[i][9] = balsara ? balsara_switch(divv, curl(M).norm(), c, h[i]) : 1.0;
     }
-    hydro_stage = 2;
-    comm->forward_comm(this, 10);
+    if (mhd) {
+      divb[i] = bgrad[i][0] + bgrad[i][4] + bgrad[i][8];
+      if (clean) {
+        const Vec3 Bi(bstate[i][0], bstate[i][1], bstate[i][2]);
+        const double ch = fast_speed(c, Bi, rho[i]);
+        dpsidt[i] = cleaning_rate(psistate[i], ch, divb[i], divv, h[i], clean_sigma);
+      }
+    }
   }
+  if (need_vgrad || (mhd && recon)) {
+    hydro_stage = STAGE_GRADIENTS;
+    comm->forward_comm(this, comm_gradient_size());
+  }
+}
 
-  // pass 3: forces, du/dt, Courant step over the half list: each pair once, both sides at once
-  // (the force on a ghost returns with LAMMPS' reverse comm, its du/dt with ours). Pressures and
-  // sound speeds once per atom (local and ghost); pairs are tested against max(H_i, H_j)^2
-  // before any square root.
-  const int nall = nlocal + atom->nghost;
-  pres.resize(nall);
-  csnd.resize(nall);
-  for (int i = 0; i < nall; ++i) {
-    pres[i] = ideal_gas_pressure(rho[i], ustate[i], gamma);
-    csnd[i] = ideal_gas_sound_speed(ustate[i], gamma);
-    dudt_hydro[i] = 0.0;
-  }
+/* ----------------------------------------------------------------------
+   3. the pair loop over the half list: each pair once, both sides at once (the force on a ghost
+   returns with LAMMPS' reverse comm, its du/dt and dB/dt with ours). One instance per variant:
+   LESPH (pair gradient with C_i, C_j), RECON (midpoint velocities in the viscosity, midpoint B in
+   the resistivity), MHD (stress, induction, cleaning, resistivity, Borve): a scene pays only for
+   the terms it declares, with no run-time branch on them inside the loop.
+------------------------------------------------------------------------- */
+
+template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
+{
+  const int nlocal = atom->nlocal;
+  const double *h = fluid->h();
+  const double *rho = fluid->rho();
   double **x = atom->x;
   double **f = atom->f;
+  const bool use_grad = balsara || recon || (MHD && clean);
+  const bool cleaning = MHD && clean;
+  const bool resist = MHD && resist_alpha > 0.0;
   double dtmin = std::numeric_limits<double>::infinity();
+  double e_th = 0.0, e_mag = 0.0;
   for (int ii = 0; ii < half_list->inum; ++ii) {
     const int i = half_list->ilist[ii];
-    if (!(ustate[i] > 0.0) && !badu) badu = atom->tag[i], badval = ustate[i];
+    if (!(ustate[i] > 0.0) && !bad_u_atom) bad_u_atom = atom->tag[i], bad_u_value = ustate[i];
     const double Pi = pres[i], ci = csnd[i], hi = h[i], rhoi = rho[i], mi = mass_of(i);
     const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
     Mat3 Mi;
-    if (recon)
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) Mi(a, b) = vgrad[i][3 * a + b];
+    if constexpr (RECON)
+      Mi = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(vgrad[i]);
     const double *Ci = cmat[i];    // packed C_i (LESPH)
-    const double fi = need_grad ? vgrad[i][9] : 1.0;
+    const double fi = use_grad ? vgrad[i][9] : 1.0;
     Vec3 force_i = Vec3::Zero();
     double du_i = 0.0;
+    // MHD state of i
+    Vec3 Bi = Vec3::Zero(), dB_i = Vec3::Zero();
+    Mat3 MBi;
+    double fbeta_i = 0.0, psi_i = 0.0;
+    if constexpr (MHD) {
+      Bi = Vec3(bstate[i][0], bstate[i][1], bstate[i][2]);
+      if constexpr (RECON) MBi = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(bgrad[i]);
+      fbeta_i = tensile ? tensile_factor(Pi, Bi.squaredNorm()) : 0.0;
+      psi_i = cleaning ? ci * psistate[i] : 0.0;    // psi = c_h psi/c_h, c_h = the fast speed
+    }
     const int npair = interacting_neighbours(i, half_list, pair_j);
     for (int k = 0; k < npair; ++k) {
       const int j = pair_j[k];
@@ -205,94 +339,206 @@ void PairHypDiffHydro::force_pass(int, int)
       const double rsq = rij.squaredNorm();
       const double r = std::sqrt(rsq);
       const double wi = 0.5 * kernel.dw_dr(r, hi) / r, wj = 0.5 * kernel.dw_dr(r, h[j]) / r;
-      // gbar = [C_i grad_i W(h_i) + C_j grad_i W(h_j)] / 2 = (w_i C_i + w_j C_j) r_ij
-      const Vec3 gbar = lesph ? symmetric_combination_times(wi, Ci, wj, cmat[j], rij) : Vec3((wi + wj) * rij);
+      const Vec3 gbar = pair_gradient<LESPH>(wi, Ci, wj, cmat[j], rij);
       const Vec3 vj(vstate[j][0], vstate[j][1], vstate[j][2]);
       const Vec3 vij = vi - vj;
       const double hbar = 0.5 * (hi + h[j]);
       double vr = vij.dot(rij);
-      if (recon && vr < 0.0) {
-        Mat3 Mj;
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) Mj(a, b) = vgrad[j][3 * a + b];
-        vr = reconstructed_velocity_difference(vi, vj, Mi, Mj, rij).dot(rij);
+      if constexpr (RECON) {
+        if (vr < 0.0) {
+          const Mat3 Mj = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(vgrad[j]);
+          vr = reconstructed_velocity_difference(vi, vj, Mi, Mj, rij).dot(rij);
+        }
       }
       const double mu = av_mu(hbar, vr, rsq);
       const double cj = csnd[j];
       double visc = 0.0;
       if (mu < 0.0) {
-        const double fj = need_grad ? vgrad[j][9] : 1.0;
+        const double fj = use_grad ? vgrad[j][9] : 1.0;
         visc = av_pi(mu, 0.5 * (ci + cj), 0.5 * (rhoi + rho[j]), av_alpha, av_beta, 0.5 * (fi + fj));
       }
-      const HydroPairBoth p = hydro_pair_both(mi, mass_of(j), rhoi, rho[j], Pi, pres[j], vij, gbar, visc);
-      force_i += p.f_i;
-      f[j][0] -= p.f_i(0), f[j][1] -= p.f_i(1), f[j][2] -= p.f_i(2);
+      const double mj = mass_of(j);
+      const HydroPairBoth p = hydro_pair_both(mi, mj, rhoi, rho[j], Pi, pres[j], vij, gbar, visc);
+      Vec3 fpair = p.f_i;
       du_i += p.du_i;
       dudt_hydro[j] += p.du_j;
+      if constexpr (MHD) {
+        const Vec3 Bj(bstate[j][0], bstate[j][1], bstate[j][2]);
+        const MHDPairBoth m = mhd_pair_both(mi, mj, rhoi, rho[j], Bi, Bj, vij, gbar);
+        fpair += m.f_i;
+        Vec3 dB_j = m.dB_j;
+        dB_i += m.dB_i;
+        if (tensile) {
+          const double fbeta_j = tensile_factor(pres[j], Bj.squaredNorm());
+          const TensilePair t = tensile_correction_both(mi, mj, rhoi, rho[j], Bi, Bj, gbar, fbeta_i, fbeta_j);
+          force_i += t.f_i;
+          f[j][0] += t.f_j(0), f[j][1] += t.f_j(1), f[j][2] += t.f_j(2);
+        }
+        if (cleaning) {
+          // the own gradients g_i = C_i grad_i W(h_i), g_j = C_j grad_i W(h_j): gbar = (g_i + g_j)/2
+          const Vec3 gi = pair_gradient<LESPH>(2.0 * wi, Ci, 0.0, cmat[j], rij);
+          const Vec3 gj = pair_gradient<LESPH>(0.0, Ci, 2.0 * wj, cmat[j], rij);
+          const CleaningPair c = cleaning_pair_both(mi / rhoi, mj / rho[j], psi_i, cj * psistate[j], gi, gj);
+          dB_i += c.dB_i;
+          dB_j += c.dB_j;
+        }
+        if (resist) {
+          const double vsig = resist_speed == ResistSpeed::CROSS ? resistivity_speed_cross(vij, rij, r)
+                                                                 : 0.5 * (ci + cj);
+          const Vec3 dB = Bi - Bj;
+          Vec3 dBs = dB;
+          if constexpr (RECON) {
+            const Mat3 MBj = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(bgrad[j]);
+            dBs = reconstructed_field_jump(Bi, Bj, MBi, MBj, rij);
+          }
+          // rhat . [grad_i W(h_i) + grad_i W(h_j)]/2 = (w_i + w_j) r  (<= 0)
+          const ResistivityPair rp =
+              resistivity_pair_both(mi, mj, rhoi, rho[j], resist_alpha, vsig, (wi + wj) * r, dB, dBs);
+          dB_i += rp.dB_i;
+          dB_j += rp.dB_j;
+          du_i += rp.du_i;
+          dudt_hydro[j] += rp.du_j;
+        }
+        dBdt[j][0] += dB_j(0), dBdt[j][1] += dB_j(1), dBdt[j][2] += dB_j(2);
+      }
+      force_i += fpair;
+      f[j][0] -= fpair(0), f[j][1] -= fpair(1), f[j][2] -= fpair(2);
       // the pair's virial (thermo press, compute pressure, stress/atom); the force is not
-      // central with LESPH gradients
+      // central with LESPH gradients or the Maxwell stress (the Borve correction is not a pair
+      // force and is left out of the virial)
       if (vflag_either)
-        ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, p.f_i(0), p.f_i(1), p.f_i(2), rij(0), rij(1), rij(2));
+        ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, fpair(0), fpair(1), fpair(2), rij(0), rij(1), rij(2));
       dtmin = std::min(dtmin, pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
     }
     f[i][0] += force_i(0), f[i][1] += force_i(1), f[i][2] += force_i(2);
     dudt_hydro[i] += du_i;
-    // the pair's energy is the thermal energy m_i u_i (u of the force pass: the predicted
-    // u^{n+1} with fix hypdiff/fluid integrate yes), so that thermo etotal = kinetic + thermal
-    if (eflag_global) eng_vdwl += mi * ustate[i];
-    if (eflag_atom) eatom[i] += mi * ustate[i];
+    // the pair's energy is the thermal energy m_i u_i (+ the magnetic m_i B_i^2/(2 rho_i)) of the
+    // force pass's state (the predicted values of fix hypdiff/fluid integrate yes), so that
+    // thermo etotal = kinetic + thermal + magnetic
+    double e_i = mi * ustate[i];
+    e_th += e_i;
+    if constexpr (MHD) {
+      dBdt[i][0] += dB_i(0), dBdt[i][1] += dB_i(1), dBdt[i][2] += dB_i(2);
+      const double em = mi * magnetic_energy_density(Bi) / rhoi;
+      e_mag += em;
+      e_i += em;
+    }
+    if (eflag_global) eng_vdwl += e_i;
+    if (eflag_atom) eatom[i] += e_i;
+  }
+  pvector[0] = e_th;
+  pvector[1] = e_mag;
+  dt_courant_local = dtmin;
+}
+
+void PairHypDiffHydro::force_pass(int, int)
+{
+  // ev_init() ran in the engine's compute(): eflag_*/vflag_* and evflag are set
+  grow_hydro();
+  prepare_state();
+  gradient_pass();
+
+  // P and the signal speed (c_s; the fast magnetosonic speed with MHD) once per atom, local and
+  // ghost; the rates start at zero for all of them (ghost parts return by reverse comm)
+  const double *rho = fluid->rho();
+  const int nall = atom->nlocal + atom->nghost;
+  pres.resize(nall);
+  csnd.resize(nall);
+  for (int i = 0; i < nall; ++i) {
+    pres[i] = ideal_gas_pressure(rho[i], ustate[i], gamma);
+    csnd[i] = ideal_gas_sound_speed(ustate[i], gamma);
+    dudt_hydro[i] = 0.0;
+  }
+  if (mhd)
+    for (int i = 0; i < nall; ++i) {
+      csnd[i] = fast_speed(csnd[i], Vec3(bstate[i][0], bstate[i][1], bstate[i][2]), rho[i]);
+      dBdt[i][0] = dBdt[i][1] = dBdt[i][2] = 0.0;
+    }
+
+  bad_u_atom = 0;
+  const bool lesph = gradient == Gradient::LESPH;
+  if (lesph) {
+    if (recon) mhd ? pair_loop<true, true, true>() : pair_loop<true, true, false>();
+    else mhd ? pair_loop<true, false, true>() : pair_loop<true, false, false>();
+  } else {
+    if (recon) mhd ? pair_loop<false, true, true>() : pair_loop<false, true, false>();
+    else mhd ? pair_loop<false, false, true>() : pair_loop<false, false, false>();
   }
   comm->reverse_comm(this);
-  HypDiffUtil::error_if_bad_atom(lmp, badu, badval, "pair_style hypdiff/hydro",
+  HypDiffUtil::error_if_bad_atom(lmp, bad_u_atom, bad_u_value, "pair_style hypdiff/hydro",
                                  "needs u > 0 (ideal gas), has u =");
-  dt_courant_local = dtmin;
-  hydro_stage = 0;    // the engine's own comm stages come first in the next evaluation
+  hydro_stage = STAGE_ENGINE;    // the engine's own comm stages come first in the next evaluation
 }
 
 /* ---------------------------------------------------------------------- */
 
 int PairHypDiffHydro::pack_forward_comm(int n, int *list_, double *buf, int pbc, int *pbc_flags)
 {
-  if (hydro_stage == 0) return PairHypDiff::pack_forward_comm(n, list_, buf, pbc, pbc_flags);
+  if (hydro_stage == STAGE_ENGINE) return PairHypDiff::pack_forward_comm(n, list_, buf, pbc, pbc_flags);
   int m = 0;
-  if (hydro_stage == 1) {
+  if (hydro_stage == STAGE_STATE) {
     for (int k = 0; k < n; ++k) {
       const int i = list_[k];
       buf[m++] = vstate[i][0], buf[m++] = vstate[i][1], buf[m++] = vstate[i][2], buf[m++] = ustate[i];
+      if (mhd) {
+        buf[m++] = bstate[i][0], buf[m++] = bstate[i][1], buf[m++] = bstate[i][2];
+        if (clean) buf[m++] = psistate[i];
+      }
     }
   } else {
-    for (int k = 0; k < n; ++k)
+    const bool with_b = mhd && recon;
+    for (int k = 0; k < n; ++k) {
       for (int c = 0; c < 10; ++c) buf[m++] = vgrad[list_[k]][c];
+      if (with_b)
+        for (int c = 0; c < 9; ++c) buf[m++] = bgrad[list_[k]][c];
+    }
   }
   return m;
 }
 
 void PairHypDiffHydro::unpack_forward_comm(int n, int first, double *buf)
 {
-  if (hydro_stage == 0) return PairHypDiff::unpack_forward_comm(n, first, buf);
+  if (hydro_stage == STAGE_ENGINE) return PairHypDiff::unpack_forward_comm(n, first, buf);
   int m = 0;
-  if (hydro_stage == 1) {
-    for (int i = first; i < first + n; ++i)
+  if (hydro_stage == STAGE_STATE) {
+    for (int i = first; i < first + n; ++i) {
       vstate[i][0] = buf[m++], vstate[i][1] = buf[m++], vstate[i][2] = buf[m++], ustate[i] = buf[m++];
+      if (mhd) {
+        bstate[i][0] = buf[m++], bstate[i][1] = buf[m++], bstate[i][2] = buf[m++];
+        if (clean) psistate[i] = buf[m++];
+      }
+    }
   } else {
-    for (int i = first; i < first + n; ++i)
+    const bool with_b = mhd && recon;
+    for (int i = first; i < first + n; ++i) {
       for (int c = 0; c < 10; ++c) vgrad[i][c] = buf[m++];
+      if (with_b)
+        for (int c = 0; c < 9; ++c) bgrad[i][c] = buf[m++];
+    }
   }
 }
 
 int PairHypDiffHydro::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
-  for (int i = first; i < first + n; ++i) buf[m++] = dudt_hydro[i];
+  for (int i = first; i < first + n; ++i) {
+    buf[m++] = dudt_hydro[i];
+    if (mhd) buf[m++] = dBdt[i][0], buf[m++] = dBdt[i][1], buf[m++] = dBdt[i][2];
+  }
   return m;
 }
 
 void PairHypDiffHydro::unpack_reverse_comm(int n, int *list_, double *buf)
 {
-  for (int k = 0; k < n; ++k) dudt_hydro[list_[k]] += buf[k];
+  int m = 0;
+  for (int k = 0; k < n; ++k) {
+    const int j = list_[k];
+    dudt_hydro[j] += buf[m++];
+    if (mhd) dBdt[j][0] += buf[m++], dBdt[j][1] += buf[m++], dBdt[j][2] += buf[m++];
+  }
 }
 
 double PairHypDiffHydro::memory_usage()
 {
-  return PairHypDiff::memory_usage() + static_cast<double>(hmax) * 15 * sizeof(double);
+  return PairHypDiff::memory_usage() + static_cast<double>(hmax) * (mhd ? 35 : 15) * sizeof(double);
 }

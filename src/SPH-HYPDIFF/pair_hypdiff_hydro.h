@@ -1,14 +1,17 @@
 /* -*- c++ -*- ----------------------------------------------------------
    SPH-HYPDIFF: pair_style hypdiff/hydro, GDSPH / LESPH hydrodynamics (hypdiff_hydro.h) on the
    hypdiff engine: ideal gas, Monaghan viscosity with the Balsara switch, optionally with the
-   velocities reconstructed to the pair midpoint (CRKSPH van Leer limiter). See
-   doc/pair_hypdiff_hydro.rst.
+   velocities reconstructed to the pair midpoint (CRKSPH van Leer limiter); with mhd yes, ideal
+   SPMHD (hypdiff_mhd.h): Maxwell stress, induction, constrained divergence cleaning, artificial
+   resistivity. See doc/pair_hypdiff_hydro.rst.
 
    Per force evaluation, after the engine's density and geometry passes:
-     1. ghosts of the predicted velocity and u (fix hypdiff/fluid integrate yes), or of v, u;
-     2. velocity-gradient tensor M_i (LESPH-corrected), div v, curl v, Balsara f_i; ghosts;
-     3. pair forces and du/dt over r < max(H_i, H_j), each pair once from a half list (the
-        ghosts' du/dt reverse-communicated); the pair Courant step.
+     1. prepare: ghosts of the predicted state (v, u; B, psi/c_h with MHD) of fix hypdiff/fluid;
+     2. gradients: one engine pass over the declared fields (v; B with MHD) -> M_v (Balsara,
+        reconstruction, div v), M_B (div B, reconstruction); ghosts of what the pair loop needs;
+     3. the pair loop over r < max(H_i, H_j), each pair once from a half list (the ghosts' rates
+        reverse-communicated), one template instance per variant (LESPH, recon, MHD), so that a
+        scene without MHD runs a loop with no MHD code in it.
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -20,6 +23,7 @@ PairStyle(hypdiff/hydro,PairHypDiffHydro);
 #ifndef LMP_PAIR_HYPDIFF_HYDRO_H
 #define LMP_PAIR_HYPDIFF_HYDRO_H
 
+#include "hypdiff_physics.h"
 #include "pair_hypdiff.h"
 
 #include <limits>
@@ -27,7 +31,7 @@ PairStyle(hypdiff/hydro,PairHypDiffHydro);
 
 namespace LAMMPS_NS {
 
-class PairHypDiffHydro : public PairHypDiff {
+class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
  public:
   PairHypDiffHydro(class LAMMPS *);
   ~PairHypDiffHydro() override;
@@ -40,21 +44,40 @@ class PairHypDiffHydro : public PairHypDiff {
   void init_list(int, class NeighList *) override;
   double memory_usage() override;
 
+  // ---- HypDiff::FluidPhysics: what fix hypdiff/fluid integrates ----
+  const double *field_rate(const std::string &name) const override;
+  double step_limit_local() const override { return dt_courant_local; }
+  double gas_gamma() const override { return gamma; }
+
   double gamma = 5.0 / 3.0;
   double av_alpha = 1.0, av_beta = 2.0;
   bool balsara = true;
   bool recon = false;
   double courant = 0.4;
+  // ---- mhd yes (hypdiff_mhd.h); mu_0 = 1 ----
+  bool mhd = false;
+  bool clean = true;              // constrained hyperbolic/parabolic divergence cleaning
+  double clean_sigma = 1.0;       // damping: tau_c = h / (sigma c_h)  (Tricco & Price 2012: 0.8-1.2 in 3D)
+  double resist_alpha = 1.0;      // artificial resistivity alpha_B (Price et al. 2018)
+  enum class ResistSpeed { CROSS, FAST };
+  ResistSpeed resist_speed = ResistSpeed::CROSS;    // v_sig,B = |v_ij x rhat| or the mean fast speed
+  bool tensile = true;            // Borve correction with the beta factor
+
   // smallest pair Courant step of the last force evaluation (this rank; inf if none)
   double dt_courant_local = std::numeric_limits<double>::infinity();
   double *dudt_hydro = nullptr;    // du/dt of the last force evaluation (local atoms)
+  double **dBdt = nullptr;         // dB/dt (mhd yes; local atoms)
+  double *dpsidt = nullptr;        // d(psi/c_h)/dt (mhd yes, clean yes; local atoms)
+  double *divb = nullptr;          // (div B)_i difference form (mhd yes; local atoms)
+  void *extract(const char *, int &) override;
 
  protected:
   void force_pass(int, int) override;
   void add_neighbor_requests() override;
   const char *extra_keywords() const override
   {
-    return ", gamma, av_alpha, av_beta, balsara, recon, courant";
+    return ", gamma, av_alpha, av_beta, balsara, recon, courant, mhd, clean, clean_sigma, resist_alpha, "
+           "resist_speed, tensile";
   }
 
  private:
@@ -63,11 +86,23 @@ class PairHypDiffHydro : public PairHypDiff {
   int hmax = 0;
   double **vstate = nullptr;    // velocity used by the force pass (local + ghost)
   double *ustate = nullptr;     // u used by the force pass (local + ghost)
-  double **vgrad = nullptr;     // M_i (9, row-major dv_a/dx_b) and Balsara f_i (local + ghost)
-  std::vector<double> pres, csnd;    // P and c_s of local + ghost atoms
+  double **vgrad = nullptr;     // M_v (9, row-major dv_a/dx_b) and Balsara f_i (local + ghost)
+  double **bstate = nullptr;    // B used by the force pass (mhd; local + ghost)
+  double *psistate = nullptr;   // psi/c_h used by the force pass (mhd, clean; local + ghost)
+  double **bgrad = nullptr;     // M_B (9, row-major dB_a/dx_b) (mhd; local + ghost with recon)
+  std::vector<double> pres, csnd;    // P and c_s (c_fast with MHD) of local + ghost atoms
   std::vector<int> pair_j;           // the interacting neighbours of one atom (force pass)
-  int hydro_stage = 0;          // 0: engine stages; 1: state; 2: gradients
+  int field_B = -1, field_psi = -1;  // registry entries of fix hypdiff/fluid (mhd yes)
+  enum HydroStage { STAGE_ENGINE, STAGE_STATE, STAGE_GRADIENTS };
+  HydroStage hydro_stage = STAGE_ENGINE;
+  int comm_state_size() const { return mhd ? (clean ? 8 : 7) : 4; }
+  int comm_gradient_size() const { return (mhd && recon) ? 19 : 10; }
   void grow_hydro();
+  void prepare_state();
+  void gradient_pass();
+  template <bool LESPH, bool RECON, bool MHD> void pair_loop();
+  tagint bad_u_atom = 0;
+  double bad_u_value = 0.0;
 };
 
 }    // namespace LAMMPS_NS

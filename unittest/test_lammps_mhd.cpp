@@ -1,0 +1,226 @@
+// Tests of pair_style hypdiff/hydro mhd yes inside a LAMMPS instance: momentum to round-off and
+// total (kinetic + thermal + magnetic + cleaning) energy to the time error, thermo energy
+// includes the magnetic energy, a uniform field in a gas at rest stays put, the evolved B drives
+// fix hypdiff/diffusion align field B, the fields are declared only where asked, bad inputs.
+#include "atom.h"
+#include "lmp_fixture.h"
+#include "modify.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+// the 10^3 test glass as a magnetised gas: u, v and B from formulas, gamma 5/3
+void mhd_scene(Lmp &l, const std::string &pair_args, const std::string &fluid_args = "integrate yes")
+{
+  const bool psi = pair_args.find("clean no") == std::string::npos;
+  read_glass(l);
+  l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes",
+          "fix fl all hypdiff/fluid " + fluid_args,
+          "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 cutoff auto 1.6 mhd yes " + pair_args,
+          "pair_coeff * *", "variable u0 atom 1.0+0.3*sin(2*PI*x/10)", "set group all d_u v_u0",
+          "variable vx0 atom 0.3*sin(2*PI*y/10)", "variable vy0 atom 0.2*cos(2*PI*z/10)",
+          "velocity all set v_vx0 v_vy0 0",
+          "variable bx atom 0.7+0.2*sin(2*PI*z/10)", "variable by atom 0.4*cos(2*PI*x/10)",
+          "set group all d2_B[1] v_bx", "set group all d2_B[2] v_by",
+          "variable mvx atom mass*vx", "variable mvy atom mass*vy", "variable mvz atom mass*vz",
+          // total energy: kinetic + thermal + magnetic m B^2/(2 rho) + cleaning m psit^2/(2 rho)
+          std::string("variable e atom mass*(0.5*(vx*vx+vy*vy+vz*vz)+d_u+0.5*(d2_B[1]^2+d2_B[2]^2+d2_B[3]^2") +
+              (psi ? "+d_psi^2" : "") + ")/d_rho)",
+          "compute p all reduce sum v_mvx v_mvy v_mvz v_e", "compute pe all pair hypdiff/hydro",
+          "thermo_style custom step dt c_p[*] c_pe[*] pe", "run 0 post no"});
+}
+
+}    // namespace
+
+struct MHDCase {
+  const char *name, *pair_args;
+  double energy_tol;
+};
+class MHDConservation : public ::testing::TestWithParam<MHDCase> {};
+
+// Total energy is not conserved to the time error alone: the magnetic energy m B^2/(2 rho) uses
+// the kernel-sum density, whose rate differs from the GDSPH rate rho_i sum_j V_j v_ij.gbar_ij
+// the induction and Maxwell stress are consistent with (hypdiff_mhd.h; the hydro's u does not
+// involve rho, so the hydro alone conserves to the step error). The difference is a
+// truncation error of the scheme: nearly the same at every step size (measured over t = 3 at
+// courant 0.4 / 0.2: SPH -3.1e-4 / -2.9e-4, LESPH -1.46e-3 / -1.44e-3 in this strongly sheared,
+// beta ~ 2.5 scene; over t = 6 -6.6e-4 and -3.3e-3 at courant 0.4, 0.2 and 0.1 alike, while
+// without MHD the same runs conserve to 1.6e-5 / 1.3e-7 / 4e-7). The tolerances hold the
+// measured values with a margin; the step-independence is asserted below (the stronger
+// fast-speed resistivity adds a visible time error: -2.6e-4 / -2.1e-4).
+TEST_P(MHDConservation, MomentumToRoundOffEnergyToTruncationError)
+{
+  // without the Borve correction (which is not momentum conserving, by design) and without the
+  // cleaning damping (which removes energy, by design) every pair term is conservative
+  const auto &c = GetParam();
+  auto energy_error = [&](const std::string &courant, double p_err[3]) {
+    Lmp l;
+    mhd_scene(l, std::string(c.pair_args) + " tensile no clean_sigma 0 courant " + courant);
+    const double p0[3] = {l.eval("c_p[1]"), l.eval("c_p[2]"), l.eval("c_p[3]")};
+    const double e0 = l.eval("c_p[4]");
+    l.cmds({"variable t equal time", "fix stop all halt 1 v_t >= 3.0 error continue", "run 1000 post no"});
+    for (int d = 0; d < 3; ++d) p_err[d] = l.eval("c_p[" + std::to_string(d + 1) + "]") - p0[d];
+    EXPECT_GT(l.eval("time"), 2.99) << c.name;
+    return (l.eval("c_p[4]") - e0) / e0;
+  };
+  double p_err[3];
+  const double e_coarse = energy_error("0.4", p_err);
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(p_err[d], 0.0, 1e-12) << c.name << " dim " << d;
+  const double e_fine = energy_error("0.2", p_err);
+  std::printf("%s: energy error %.3e (courant 0.4), %.3e (courant 0.2) over t = 3\n", c.name, e_coarse, e_fine);
+  EXPECT_LT(std::fabs(e_coarse), c.energy_tol) << c.name;
+  // a truncation error of the operators, not of the time integration
+  EXPECT_NEAR(e_fine / e_coarse, 1.0, 0.25) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(MHD, MHDConservation,
+                         ::testing::Values(MHDCase{"gdsph", "gradient sph", 6e-4},
+                                           MHDCase{"lesph", "gradient lesph", 2.5e-3},
+                                           MHDCase{"lesph_recon", "gradient lesph recon yes", 2.5e-3},
+                                           MHDCase{"sph_fast_resistivity", "gradient sph resist_speed fast", 6e-4},
+                                           MHDCase{"lesph_no_clean", "gradient lesph clean no", 2.5e-3}),
+                         [](const auto &info) { return std::string(info.param.name); });
+
+TEST(MHD, BorveCorrectionBreaksMomentumOnlyWithFieldDivergence)
+{
+  // the correction is -f(beta) B_i (div B)_i: with tensile yes momentum is no longer exact, but
+  // the run is stable and the energy still conserved to the time error (it does little work)
+  Lmp l;
+  mhd_scene(l, "gradient lesph recon yes");
+  const double e0 = l.eval("c_p[4]");
+  l.cmd("run 40 post no");
+  EXPECT_LT(std::fabs(l.eval("c_p[4]") - e0) / e0, 5e-3);
+}
+
+TEST(MHD, ThermoEnergyIncludesMagneticEnergy)
+{
+  Lmp l;
+  mhd_scene(l, "gradient lesph");
+  // at run 0 the force pass sees the current state: pe = sum m (u + B^2/(2 rho)) (per atom in lj)
+  l.cmds({"variable eb atom mass*0.5*(d2_B[1]^2+d2_B[2]^2+d2_B[3]^2)/d_rho", "variable eu atom mass*d_u",
+          "compute sums all reduce sum v_eu v_eb", "run 0 post no"});
+  EXPECT_NEAR(l.eval("c_pe[1]"), l.eval("c_sums[1]"), 1e-12 * l.eval("c_sums[1]"));
+  EXPECT_NEAR(l.eval("c_pe[2]"), l.eval("c_sums[2]"), 1e-12 * l.eval("c_sums[2]"));
+  EXPECT_NEAR(l.eval("pe") * 1000.0, l.eval("c_sums[1]") + l.eval("c_sums[2]"), 1e-10);
+}
+
+TEST(MHD, UniformFieldInGasAtRestStaysPut)
+{
+  // uniform u and B, v = 0: div B = 0 and the stress is uniform up to glass noise; LESPH's
+  // linear-exact pair gradient leaves B uniform to round-off (the induction is linear in v,
+  // and v stays at glass-noise level)
+  Lmp l;
+  mhd_scene(l, "gradient lesph");
+  l.cmds({"velocity all set 0 0 0", "set group all d_u 1.0", "set group all d2_B[1] 0.5",
+          "set group all d2_B[2] 0.5", "set group all d2_B[3] 0.0", "run 20 post no"});
+  double vmax = 0.0, dbmax = 0.0;
+  auto *atom = l.lmp->atom;
+  int flag, cols;
+  const int ib = atom->find_custom("B", flag, cols);
+  ASSERT_GE(ib, 0);
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int d = 0; d < 3; ++d) {
+      vmax = std::max(vmax, std::fabs(atom->v[i][d]));
+      dbmax = std::max(dbmax, std::fabs(atom->darray[ib][i][d] - (d < 2 ? 0.5 : 0.0)));
+    }
+  const double cf = std::sqrt(5.0 / 3.0 * 2.0 / 3.0 + 0.5);
+  std::printf("uniform field at rest: max |v|/c_f %.3e, max |dB|/|B| %.3e after t = %.3f\n", vmax / cf,
+              dbmax / std::sqrt(0.5), l.eval("time"));
+  EXPECT_LT(vmax / cf, 0.05);
+  EXPECT_LT(dbmax / std::sqrt(0.5), 0.02);
+}
+
+TEST(MHD, FieldsDeclaredOnlyWithMHD)
+{
+  // a hydro scene declares no B and no psi (and no KDK copies of them)
+  Lmp l;
+  read_glass(l);
+  l.cmds({"fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro neighbors 64", "pair_coeff * *"});
+  int flag, cols;
+  EXPECT_LT(l.lmp->atom->find_custom("B", flag, cols), 0);
+  EXPECT_LT(l.lmp->atom->find_custom("psi", flag, cols), 0);
+  EXPECT_EQ(l.lmp->modify->get_fix_by_id("fl_KDK_B"), nullptr);
+  // mhd yes: B, psi and their copies; clean no: no psi
+  l.cmd("pair_style hypdiff/hydro neighbors 64 mhd yes clean no");
+  EXPECT_GE(l.lmp->atom->find_custom("B", flag, cols), 0);
+  EXPECT_EQ(cols, 3);
+  EXPECT_LT(l.lmp->atom->find_custom("psi", flag, cols), 0);
+  EXPECT_NE(l.lmp->modify->get_fix_by_id("fl_KDK_B"), nullptr);
+}
+
+TEST(MHD, UserDefinedFieldIsReused)
+{
+  // a d2_B defined before (e.g. before read_data, so that a data file carries it) is the evolved one
+  Lmp l;
+  read_glass(l, "fix mag all property/atom d2_B 3 ghost yes");
+  l.cmds({"fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro neighbors 64 mhd yes",
+          "pair_coeff * *"});
+  EXPECT_EQ(l.lmp->modify->get_fix_by_id("fl_B"), nullptr);
+  EXPECT_NE(l.lmp->modify->get_fix_by_id("fl_KDK_B"), nullptr);
+}
+
+TEST(MHD, DiffusionAlignsWithTheEvolvedField)
+{
+  // fix hypdiff/diffusion align field B reads the d2_B that the MHD evolves, with no extra input
+  Lmp l;
+  mhd_scene(l, "gradient lesph recon yes");
+  l.cmds({"fix cond all hypdiff/diffusion kappa_par 0.05 kappa_perp 0 tau 0.1 align field B",
+          "run 10 post no"});
+  EXPECT_GT(l.eval("time"), 0.0);
+}
+
+TEST(MHD, DivergenceDiagnostic)
+{
+  // compute hypdiff/atom divb = h |div B| / |B| (difference form): small for a smooth field
+  Lmp l;
+  mhd_scene(l, "gradient lesph");
+  l.cmds({"compute dv all hypdiff/atom divb", "compute dvmean all reduce ave c_dv", "run 0 post no"});
+  const double m = l.eval("c_dvmean");
+  std::printf("initial mean h|div B|/|B| = %.3e\n", m);
+  EXPECT_GE(m, 0.0);
+  EXPECT_LT(m, 0.05);
+}
+
+TEST(MHD, BadInputs)
+{
+  const std::vector<std::string> base = {"units lj", "atom_style atomic", "atom_modify map array",
+                                         "boundary p p p", "read_data " + GLASS};
+  auto with_fluid = base;
+  with_fluid.push_back("fix fl all hypdiff/fluid integrate yes");
+  struct Bad {
+    std::vector<std::string> setup, cmds;
+    std::string expect;
+  };
+  const std::vector<Bad> cases = {
+      {base, {"pair_style hypdiff/hydro mhd yes"}, "define fix hypdiff/fluid before"},
+      {base, {"fix fl all hypdiff/fluid", "pair_style hypdiff/hydro mhd yes"}, "integrate yes"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd maybe"}, "mhd"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes clean 2"}, "clean"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes clean_sigma -1"}, "clean_sigma"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes clean_sigma nan"}, "clean_sigma"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes resist_alpha -0.5"}, "resist_alpha"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes resist_alpha inf"}, "resist_alpha"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes resist_speed sound"}, "allowed: cross, fast"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes tensile sometimes"}, "tensile"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes clean_sigma"}, "clean_sigma"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes bogus 1"}, "resist_speed"},
+      // a d2_B of the wrong shape
+      {{"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
+        "fix mag all property/atom d_B", "read_data " + GLASS, "fix fl all hypdiff/fluid integrate yes"},
+       {"pair_style hypdiff/hydro mhd yes"}, "d2_B"},
+      // the divergence diagnostic without MHD
+      {with_fluid,
+       {"pair_style hypdiff/hydro neighbors 64", "pair_coeff * *", "set group all d_u 1",
+        "compute dv all hypdiff/atom divb", "dump d all custom 1 /dev/null c_dv", "run 0 post no"},
+       "mhd yes"},
+  };
+  for (const auto &c : cases) {
+    const std::string msg = error_of(c.setup, c.cmds);
+    EXPECT_NE(msg.find(c.expect), std::string::npos) << c.cmds.back() << " -> " << msg;
+  }
+}
