@@ -18,7 +18,7 @@ BASE_LMP="${BASE_LMP:-}"
 [ -z "$BASE_LMP" ] || BASE_LMP="$(cd "$(dirname "$BASE_LMP")" && pwd)/$(basename "$BASE_LMP")"
 
 # name:gradient:recon:extra
-VARIANTS="gdsph:sph:no:none gdsph_mhd:sph:no:mhd lesph_recon:lesph:yes:none lesph_recon_mhd:lesph:yes:mhd"
+VARIANTS="${VARIANTS:-gdsph:sph:no:none gdsph_mhd:sph:no:mhd lesph_recon:lesph:yes:none lesph_recon_mhd:lesph:yes:mhd}"
 BASE_VARIANTS="gdsph:sph:no:none lesph_recon:lesph:yes:none"
 LOAD_BEFORE="$(cut -d' ' -f1-3 /proc/loadavg)"
 for np in $RANKS; do

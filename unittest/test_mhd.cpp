@@ -131,7 +131,7 @@ template <bool LESPH> Rates pair_rates(const Cloud &c, const Kernel &K, bool rec
       R.du_hydro[j] += hy.du_j;
 
       // Lorentz force and induction
-      const MHDPairBoth mh = mhd_pair_both(c.m[i], c.m[j], c.rho[i], c.rho[j], c.B[i], c.B[j], vij, gbar);
+      const MHDPairBoth mh = mhd_pair_both((c.m[i]) / (c.rho[i]), (c.m[j]) / (c.rho[j]), c.B[i], c.B[j], vij, gbar);
       R.F_mhd[i] += mh.f_i;
       R.F_mhd[j] -= mh.f_i;
       R.dB_mhd[i] += mh.dB_i;
@@ -148,9 +148,7 @@ template <bool LESPH> Rates pair_rates(const Cloud &c, const Kernel &K, bool rec
       for (int a = 0; a < 3; ++a)
         if (dBs(a) != 0.0 && std::fabs(dBs(a)) < std::fabs(dB(a))) ++R.partial_recon;
       const double vsig = resistivity_speed_cross(vij, rij, r);
-      const ResistivityPair rs = resistivity_pair_both(c.m[i], c.m[j], c.rho[i], c.rho[j],
-                                                       0.5 * (c.alpha[i] + c.alpha[j]), vsig,
-                                                       gk.dot(rij) / r, dB, dBs);
+      const ResistivityPair rs = resistivity_pair_both((c.m[i]) / (c.rho[i]), (c.m[j]) / (c.rho[j]), 1.0 / (c.rho[i]), 1.0 / (c.rho[j]), 0.5 * (c.alpha[i] + c.alpha[j]), vsig, gk.dot(rij) / r, dB, dBs);
       R.dB_res[i] += rs.dB_i;
       R.dB_res[j] += rs.dB_j;
       R.du_res[i] += rs.du_i;
@@ -268,7 +266,7 @@ TEST(MHDPair, MatchesTensorFormAndBothHalves)
     const double mi = 1 + 0.5 * U(gen), mj = 1 + 0.5 * U(gen), ri = 1 + 0.3 * U(gen), rj = 1 + 0.3 * U(gen);
     const Vec3 Bi = random_vec(gen, -1, 1), Bj = random_vec(gen, -1, 1);
     const Vec3 vij = random_vec(gen, -1, 1), gbar = random_vec(gen, -1, 1);
-    const MHDPairBoth p = mhd_pair_both(mi, mj, ri, rj, Bi, Bj, vij, gbar);
+    const MHDPairBoth p = mhd_pair_both((mi) / (ri), (mj) / (rj), Bi, Bj, vij, gbar);
     // m_i dv_i = -m_i m_j (T_i + T_j) gbar / (rho_i rho_j)
     const Vec3 f = -mi * mj / (ri * rj) * (magnetic_stress(Bi) + magnetic_stress(Bj)) * gbar;
     EXPECT_LT((p.f_i - f).norm(), 1e-14 * (1 + f.norm()));
@@ -278,7 +276,7 @@ TEST(MHDPair, MatchesTensorFormAndBothHalves)
     EXPECT_LT((p.dB_i - dBi).norm(), 1e-14 * (1 + dBi.norm()));
     EXPECT_LT((p.dB_j - dBj).norm(), 1e-14 * (1 + dBj.norm()));
     // the pair seen from j: exactly the negative force (momentum), the dB swapped
-    const MHDPairBoth q = mhd_pair_both(mj, mi, rj, ri, Bj, Bi, Vec3(-vij), Vec3(-gbar));
+    const MHDPairBoth q = mhd_pair_both((mj) / (rj), (mi) / (ri), Bj, Bi, Vec3(-vij), Vec3(-gbar));
     EXPECT_LT((q.f_i + p.f_i).norm(), 1e-14 * (1 + f.norm()));
     EXPECT_LT((q.dB_i - p.dB_j).norm(), 1e-14 * (1 + dBj.norm()));
     EXPECT_LT((q.dB_j - p.dB_i).norm(), 1e-14 * (1 + dBi.norm()));
@@ -295,16 +293,16 @@ TEST(MHDPair, MagneticPressureRepelsAndTensionAttracts)
   ASSERT_LT(gbar.dot(rij), 0.0);
   // B perpendicular to r_ij: pure magnetic pressure, i is pushed away from j
   const Vec3 Bp(0.0, 1.0, 0.0);
-  const MHDPairBoth perp = mhd_pair_both(1, 1, 1, 1, Bp, Bp, Vec3::Zero(), gbar);
+  const MHDPairBoth perp = mhd_pair_both(1.0, 1.0, Bp, Bp, Vec3::Zero(), gbar);
   EXPECT_GT(perp.f_i.dot(rij), 0.0);
   EXPECT_NEAR((perp.f_i + gbar).norm(), 0.0, 1e-14 * gbar.norm());    // -B^2 gbar
   // B along r_ij: the tension exceeds the pressure, the pair attracts (tensile instability)
   const Vec3 Bl(1.0, 0.0, 0.0);
-  const MHDPairBoth par = mhd_pair_both(1, 1, 1, 1, Bl, Bl, Vec3::Zero(), gbar);
+  const MHDPairBoth par = mhd_pair_both(1.0, 1.0, Bl, Bl, Vec3::Zero(), gbar);
   EXPECT_LT(par.f_i.dot(rij), 0.0);
   EXPECT_NEAR((par.f_i - gbar).norm(), 0.0, 1e-14 * gbar.norm());    // +B^2 gbar
   // the Borve correction with f = 1 removes the B (div B) part: pure pressure again, repulsive
-  const TensilePair t = tensile_correction_both(1, 1, 1, 1, Bl, Bl, gbar, 1.0, 1.0);
+  const TensilePair t = tensile_correction_both(1.0, 1.0, Bl, Bl, gbar, 1.0, 1.0);
   EXPECT_NEAR((par.f_i + t.f_i + gbar).norm(), 0.0, 1e-14 * gbar.norm());
   // with v = 0 there is no induction
   EXPECT_EQ(par.dB_i, Vec3::Zero());
@@ -407,19 +405,19 @@ TEST(Tensile, CorrectionForces)
     const double mi = 1 + 0.5 * U(gen), mj = 1 + 0.5 * U(gen), ri = 1 + 0.3 * U(gen), rj = 1 + 0.3 * U(gen);
     const double fi = 0.5 + 0.5 * U(gen), fj = 0.5 + 0.5 * U(gen);
     const Vec3 Bi = random_vec(gen, -1, 1), Bj = random_vec(gen, -1, 1), gbar = random_vec(gen, -1, 1);
-    const TensilePair t = tensile_correction_both(mi, mj, ri, rj, Bi, Bj, gbar, fi, fj);
+    const TensilePair t = tensile_correction_both((mi) / (ri), (mj) / (rj), Bi, Bj, gbar, fi, fj);
     const double s = mi * mj * (Bi + Bj).dot(gbar) / (ri * rj);
     EXPECT_LT((t.f_i + fi * s * Bi).norm(), 1e-14 * (1 + std::fabs(s)));
     EXPECT_LT((t.f_j - fj * s * Bj).norm(), 1e-14 * (1 + std::fabs(s)));
     // the same pair seen from j (gbar_ji = -gbar): f_i and f_j swap
-    const TensilePair u = tensile_correction_both(mj, mi, rj, ri, Bj, Bi, Vec3(-gbar), fj, fi);
+    const TensilePair u = tensile_correction_both((mj) / (rj), (mi) / (ri), Bj, Bi, Vec3(-gbar), fj, fi);
     EXPECT_LT((u.f_i - t.f_j).norm(), 1e-14 * (1 + std::fabs(s)));
     EXPECT_LT((u.f_j - t.f_i).norm(), 1e-14 * (1 + std::fabs(s)));
     if ((t.f_i + t.f_j).norm() > 1e-3) some_net_force = true;    // not momentum conserving, by design
   }
   EXPECT_TRUE(some_net_force);
   // f = 0 (high beta): no correction
-  const TensilePair z = tensile_correction_both(1, 1, 1, 1, Vec3(1, 2, 3), Vec3(3, 2, 1), Vec3(1, 1, 1), 0.0, 0.0);
+  const TensilePair z = tensile_correction_both(1.0, 1.0, Vec3(1, 2, 3), Vec3(3, 2, 1), Vec3(1, 1, 1), 0.0, 0.0);
   EXPECT_EQ(z.f_i, Vec3::Zero());
   EXPECT_EQ(z.f_j, Vec3::Zero());
 }
@@ -484,7 +482,7 @@ TEST(Resistivity, HeatingNonNegativeAndFluxConserved)
     ASSERT_LT(gk_r, 0.0);
     const double vsig = resistivity_speed_cross(vij, rij, r);
     for (const Vec3 &jump : {dB, dBs}) {
-      const ResistivityPair p = resistivity_pair_both(mi, mj, ri, rj, 0.8, vsig, gk_r, dB, jump);
+      const ResistivityPair p = resistivity_pair_both((mi) / (ri), (mj) / (rj), 1.0 / (ri), 1.0 / (rj), 0.8, vsig, gk_r, dB, jump);
       EXPECT_GE(p.du_i, 0.0);
       EXPECT_GE(p.du_j, 0.0);
       // the pair conserves sum V B (flux) and total energy, and the field energy only falls
@@ -667,7 +665,7 @@ LatticeResult lattice_derivatives(bool lesph, int ppw, double hfact, double jitt
       add_difference_gradient(M, Vj, Vec3(Bj - Bi), 2 * w, rij);
       const Vec3 gbar = pair_gradient(lesph, w, Ci6, w, Cj6, rij);
       sdiv += Vj * (Bi + Bj).dot(gbar);
-      dB += mhd_pair_both(m, m, rhoi, rhoj, Bi, Bj, vi - vj, gbar).dB_i;
+      dB += mhd_pair_both((m) / (rhoi), (m) / (rhoj), Bi, Bj, vi - vj, gbar).dB_i;
     }
     res.neighbours = std::max(res.neighbours, nn);
     M = M * Ci;

@@ -13,6 +13,8 @@
 #ifndef LMP_HYPDIFF_GEOMETRY_H
 #define LMP_HYPDIFF_GEOMETRY_H
 
+#include "hypdiff_inline.h"
+
 #include <Eigen/Dense>
 
 #include <cmath>
@@ -85,8 +87,14 @@ inline Mat3 unpack_symmetric(const double *c6)
   C << c6[0], c6[3], c6[4], c6[3], c6[1], c6[5], c6[4], c6[5], c6[2];
   return C;
 }
+// A r for a packed symmetric A
+HYPDIFF_PAIR_INLINE Vec3 symmetric_times(const double *A, const Vec3 &r)
+{
+  return Vec3(A[0] * r(0) + A[3] * r(1) + A[4] * r(2), A[3] * r(0) + A[1] * r(1) + A[5] * r(2),
+              A[4] * r(0) + A[5] * r(1) + A[2] * r(2));
+}
 // (a A + b B) r for packed symmetric A, B: the LESPH pair gradient with one mat-vec per pair
-inline Vec3 symmetric_combination_times(double a, const double *A, double b, const double *B, const Vec3 &r)
+HYPDIFF_PAIR_INLINE Vec3 symmetric_combination_times(double a, const double *A, double b, const double *B, const Vec3 &r)
 {
   const double xx = a * A[0] + b * B[0], yy = a * A[1] + b * B[1], zz = a * A[2] + b * B[2];
   const double xy = a * A[3] + b * B[3], xz = a * A[4] + b * B[4], yz = a * A[5] + b * B[5];
@@ -101,12 +109,28 @@ inline Vec3 symmetric_combination_times(double a, const double *A, double b, con
 // with w_i = W'(r_ij, h_i)/(2 r_ij), w_j = W'(r_ij, h_j)/(2 r_ij) and C packed symmetric. Written
 // symmetrically in (i, j), so the pair (j, i) gets exactly -gbar (momentum conserved to round-off).
 template <bool LESPH>
-inline Vec3 pair_gradient(double w_i, const double *C_i, double w_j, const double *C_j, const Vec3 &rij)
+HYPDIFF_PAIR_INLINE Vec3 pair_gradient(double w_i, const double *C_i, double w_j, const double *C_j, const Vec3 &rij)
 {
   if constexpr (LESPH) return symmetric_combination_times(w_i, C_i, w_j, C_j, rij);
   else return Vec3((w_i + w_j) * rij);
 }
-inline Vec3 pair_gradient(bool lesph, double w_i, const double *C_i, double w_j, const double *C_j,
+// The same pair gradient with its two one-sided parts kept, for the terms that need them apart
+// (the MHD cleaning uses g_i = C_i grad_i W(h_i) and g_j = C_j grad_i W(h_j) separately):
+// Ci_r = C_i r_ij, Cj_r = C_j r_ij (r_ij itself for SPH); gbar = w_i Ci_r + w_j Cj_r, g_i = 2 w_i Ci_r,
+// g_j = 2 w_j Cj_r. Also exactly antisymmetric in (i, j).
+struct PairGradientParts {
+  Vec3 Ci_r, Cj_r;
+  Vec3 gbar(double w_i, double w_j) const { return w_i * Ci_r + w_j * Cj_r; }
+};
+template <bool LESPH>
+HYPDIFF_PAIR_INLINE PairGradientParts pair_gradient_parts(const double *C_i, const double *C_j, const Vec3 &rij)
+{
+  if constexpr (LESPH)
+    return {symmetric_times(C_i, rij), symmetric_times(C_j, rij)};
+  else
+    return {rij, rij};
+}
+HYPDIFF_PAIR_INLINE Vec3 pair_gradient(bool lesph, double w_i, const double *C_i, double w_j, const double *C_j,
                           const Vec3 &rij)
 {
   return lesph ? pair_gradient<true>(w_i, C_i, w_j, C_j, rij) : pair_gradient<false>(w_i, C_i, w_j, C_j, rij);

@@ -25,8 +25,8 @@
 namespace HypDiff {
 
 // ---- ideal gas ----
-inline double ideal_gas_pressure(double rho, double u, double gamma) { return (gamma - 1.0) * rho * u; }
-inline double ideal_gas_sound_speed(double u, double gamma) { return std::sqrt(gamma * (gamma - 1.0) * std::max(u, 0.0)); }
+HYPDIFF_PAIR_INLINE double ideal_gas_pressure(double rho, double u, double gamma) { return (gamma - 1.0) * rho * u; }
+HYPDIFF_PAIR_INLINE double ideal_gas_sound_speed(double u, double gamma) { return std::sqrt(gamma * (gamma - 1.0) * std::max(u, 0.0)); }
 
 // ---- Balsara (1995) switch: f = |div v| / (|div v| + |curl v| + 1e-4 c/h) ----
 inline double balsara_switch(double divv, double curlv, double c, double h)
@@ -38,12 +38,12 @@ inline double balsara_switch(double divv, double curlv, double c, double h)
 
 // ---- Monaghan viscosity (gasoline form) ----
 // mu_ij = hbar v_ij.r_ij / (r^2 + 0.01 hbar^2) for approaching pairs (v.r < 0), else 0.
-inline double av_mu(double hbar, double vr, double rsq)
+HYPDIFF_PAIR_INLINE double av_mu(double hbar, double vr, double rsq)
 {
   return vr < 0.0 ? hbar * vr / (rsq + 0.01 * hbar * hbar) : 0.0;
 }
 // Pi_ij = fbar (-alpha cbar mu + beta mu^2) / rhobar   (>= 0; 0 when receding)
-inline double av_pi(double mu, double cbar, double rhobar, double alpha, double beta, double fbar)
+HYPDIFF_PAIR_INLINE double av_pi(double mu, double cbar, double rhobar, double alpha, double beta, double fbar)
 {
   return fbar * (-alpha * cbar * mu + beta * mu * mu) / rhobar;
 }
@@ -54,7 +54,7 @@ inline double av_pi(double mu, double cbar, double rhobar, double alpha, double 
 //   v_i* = v_i - phi M_i r / 2,   v_j* = v_j + phi M_j r / 2;
 // for a linear velocity field both equal the midpoint velocity and v_ij* = 0 (no viscosity in
 // a smooth shear or expansion). Returns v_i* - v_j*.
-inline Vec3 reconstructed_velocity_difference(const Vec3 &vi, const Vec3 &vj, const Mat3 &Mi,
+HYPDIFF_PAIR_INLINE Vec3 reconstructed_velocity_difference(const Vec3 &vi, const Vec3 &vj, const Mat3 &Mi,
                                               const Mat3 &Mj, const Vec3 &rij)
 {
   const Vec3 Mir = Mi * rij, Mjr = Mj * rij;
@@ -86,7 +86,7 @@ struct HydroPairBoth {
   Vec3 f_i;
   double du_i = 0.0, du_j = 0.0;
 };
-inline HydroPairBoth hydro_pair_both(double mi, double mj, double rhoi, double rhoj, double Pi,
+HYPDIFF_PAIR_INLINE HydroPairBoth hydro_pair_both(double mi, double mj, double rhoi, double rhoj, double Pi,
                                      double Pj, const Vec3 &vij, const Vec3 &gbar, double Pi_visc)
 {
   HydroPairBoth out;
@@ -101,7 +101,7 @@ inline HydroPairBoth hydro_pair_both(double mi, double mj, double rhoi, double r
 // ---- Courant step of one pair (gasoline, physics.md §4.2) ----
 // approaching: eta hbar / [0.625 (c_i + c_j) + 0.375 (alpha (c_i + c_j) + 2 beta |mu|)]
 // receding   : eta h_i / (2 max(c_i, c_j))   [written with hbar for symmetry]
-inline double pair_courant_dt(double eta, double hbar, double ci, double cj, double mu,
+HYPDIFF_PAIR_INLINE double pair_courant_dt(double eta, double hbar, double ci, double cj, double mu,
                               double alpha, double beta)
 {
   if (mu < 0.0) {

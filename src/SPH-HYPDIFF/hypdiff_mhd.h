@@ -48,12 +48,12 @@
 namespace HypDiff {
 
 // ---- wave speeds (mu_0 = 1) ----
-inline double alfven_speed_sq(const Vec3 &B, double rho) { return B.squaredNorm() / rho; }
-inline double fast_speed(double cs, const Vec3 &B, double rho) { return std::sqrt(cs * cs + alfven_speed_sq(B, rho)); }
+HYPDIFF_PAIR_INLINE double alfven_speed_sq(const Vec3 &B, double rho) { return B.squaredNorm() / rho; }
+HYPDIFF_PAIR_INLINE double fast_speed(double cs, const Vec3 &B, double rho) { return std::sqrt(cs * cs + alfven_speed_sq(B, rho)); }
 inline double magnetic_energy_density(const Vec3 &B) { return 0.5 * B.squaredNorm(); }
 
 // ---- Borve correction factor f(beta), beta = 2P/B^2 (f = 0 where B = 0) ----
-inline double tensile_factor(double P, double B2)
+HYPDIFF_PAIR_INLINE double tensile_factor(double P, double B2)
 {
   if (!(B2 > 0.0)) return 0.0;
   const double beta = 2.0 * P / B2;
@@ -63,36 +63,36 @@ inline double tensile_factor(double P, double B2)
 }
 
 // ---- the ideal-MHD pair terms, both sides of one pair (half list) ----
+// They take the volumes V = m/rho (and 1/rho) of the two particles, which the pair loop has per
+// atom: m_i m_j/(rho_i rho_j) = V_i V_j, and no division is left in the pair terms.
 struct MHDPairBoth {
   Vec3 f_i = Vec3::Zero();            // magnetic stress force on i (on j: -f_i); without tensile part
   Vec3 dB_i = Vec3::Zero(), dB_j = Vec3::Zero();    // induction contributions to dB/dt
 };
-inline MHDPairBoth mhd_pair_both(double mi, double mj, double rhoi, double rhoj, const Vec3 &Bi,
-                                 const Vec3 &Bj, const Vec3 &vij, const Vec3 &gbar)
+HYPDIFF_PAIR_INLINE MHDPairBoth mhd_pair_both(double Vi, double Vj, const Vec3 &Bi, const Vec3 &Bj, const Vec3 &vij,
+                                 const Vec3 &gbar)
 {
   MHDPairBoth out;
-  const double inv = 1.0 / (rhoi * rhoj);
   const double Big = Bi.dot(gbar), Bjg = Bj.dot(gbar);
   // -(T_i + T_j).gbar for the magnetic part of T: -(B_i^2 + B_j^2)/2 gbar + B_i (B_i.g) + B_j (B_j.g)
   const Vec3 stress = -0.5 * (Bi.squaredNorm() + Bj.squaredNorm()) * gbar + Big * Bi + Bjg * Bj;
-  out.f_i = (mi * mj * inv) * stress;
+  out.f_i = (Vi * Vj) * stress;
   const double vg = vij.dot(gbar);
   // dB_i = -V_j [v_ij (B_i.g) - B_i (v_ij.g)];  j sees v_ji = -v_ij and gbar_ji = -gbar
-  out.dB_i = (-mj / rhoj) * (Big * vij - vg * Bi);
-  out.dB_j = (-mi / rhoi) * (Bjg * vij - vg * Bj);
+  out.dB_i = (-Vj) * (Big * vij - vg * Bi);
+  out.dB_j = (-Vi) * (Bjg * vij - vg * Bj);
   return out;
 }
 
-// Borve correction forces on i and j (to be added to f_i, f_j), from s = m_i m_j (B_i+B_j).gbar/(rho_i rho_j)
+// Borve correction forces on i and j (to be added to f_i, f_j), from s = V_i V_j (B_i+B_j).gbar
 struct TensilePair {
   Vec3 f_i = Vec3::Zero(), f_j = Vec3::Zero();
 };
-inline TensilePair tensile_correction_both(double mi, double mj, double rhoi, double rhoj,
-                                           const Vec3 &Bi, const Vec3 &Bj, const Vec3 &gbar,
-                                           double fbeta_i, double fbeta_j)
+HYPDIFF_PAIR_INLINE TensilePair tensile_correction_both(double Vi, double Vj, const Vec3 &Bi, const Vec3 &Bj,
+                                           const Vec3 &gbar, double fbeta_i, double fbeta_j)
 {
   TensilePair out;
-  const double s = mi * mj * (Bi + Bj).dot(gbar) / (rhoi * rhoj);
+  const double s = Vi * Vj * (Bi + Bj).dot(gbar);
   out.f_i = (-fbeta_i * s) * Bi;
   out.f_j = (fbeta_j * s) * Bj;
   return out;
@@ -102,7 +102,7 @@ inline TensilePair tensile_correction_both(double mi, double mj, double rhoi, do
 struct CleaningPair {
   Vec3 dB_i = Vec3::Zero(), dB_j = Vec3::Zero();
 };
-inline CleaningPair cleaning_pair_both(double Vi, double Vj, double psi_i, double psi_j,
+HYPDIFF_PAIR_INLINE CleaningPair cleaning_pair_both(double Vi, double Vj, double psi_i, double psi_j,
                                        const Vec3 &g_i, const Vec3 &g_j)
 {
   CleaningPair out;
@@ -120,7 +120,7 @@ inline double cleaning_rate(double psit, double ch, double divB, double divv, do
 
 // ---- artificial resistivity ----
 // v_sig,B = |v_ij x rhat|
-inline double resistivity_speed_cross(const Vec3 &vij, const Vec3 &rij, double r)
+HYPDIFF_PAIR_INLINE double resistivity_speed_cross(const Vec3 &vij, const Vec3 &rij, double r)
 {
   return vij.cross(rij).norm() / r;
 }
@@ -128,7 +128,7 @@ inline double resistivity_speed_cross(const Vec3 &vij, const Vec3 &rij, double r
 // Reconstructed jump dB*_ij componentwise: slopes a = (M_i r)_c, b = (M_j r)_c (M = dB_c/dx_d of
 // each side), van Leer limiter and the jump clamp (same sign as the raw jump, never larger),
 // so dB.dB* >= 0.
-inline Vec3 reconstructed_field_jump(const Vec3 &Bi, const Vec3 &Bj, const Mat3 &Mi, const Mat3 &Mj,
+HYPDIFF_PAIR_INLINE Vec3 reconstructed_field_jump(const Vec3 &Bi, const Vec3 &Bj, const Mat3 &Mi, const Mat3 &Mj,
                                      const Vec3 &rij)
 {
   const Vec3 a = Mi * rij, b = Mj * rij;
@@ -145,18 +145,20 @@ struct ResistivityPair {
   Vec3 dB_i = Vec3::Zero(), dB_j = Vec3::Zero();
   double du_i = 0.0, du_j = 0.0;    // heating (>= 0)
 };
-// gk_r = rhat.gk_ij (<= 0 for a monotonic kernel), vsig = v_sig,B, dB = B_i - B_j, dBs = dB* (or dB)
-inline ResistivityPair resistivity_pair_both(double mi, double mj, double rhoi, double rhoj,
+// gk_r = rhat.gk_ij (<= 0 for a monotonic kernel), vsig = v_sig,B, dB = B_i - B_j, dBs = dB* (or
+// dB); V = m/rho and inv_rho = 1/rho of both particles
+HYPDIFF_PAIR_INLINE ResistivityPair resistivity_pair_both(double Vi, double Vj, double inv_rhoi, double inv_rhoj,
                                              double alpha_B, double vsig, double gk_r,
                                              const Vec3 &dB, const Vec3 &dBs)
 {
   ResistivityPair out;
   const double k = alpha_B * vsig * gk_r;
-  out.dB_i = (k * mj / rhoj) * dBs;
-  out.dB_j = (-k * mi / rhoi) * dBs;
-  const double heat = -0.5 * k * dB.dot(dBs) / (rhoi * rhoj);
-  out.du_i = mj * heat;
-  out.du_j = mi * heat;
+  out.dB_i = (k * Vj) * dBs;
+  out.dB_j = (-k * Vi) * dBs;
+  // m_j/(rho_i rho_j) = V_j/rho_i
+  const double heat = -0.5 * k * dB.dot(dBs);
+  out.du_i = heat * Vj * inv_rhoi;
+  out.du_j = heat * Vi * inv_rhoj;
   return out;
 }
 

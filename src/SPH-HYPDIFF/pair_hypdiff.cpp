@@ -528,6 +528,43 @@ int PairHypDiff::interacting_neighbours(int i, const NeighList *l, std::vector<i
   return n;
 }
 
+// The gradient pass for NC components packed per atom (compile-time NC: the inner loops unroll);
+// V = m/rho per atom (local + ghost). Writes the NC x 3 tensors, row-major, to grad.
+template <int NC>
+static void gradients_packed(const PairHypDiff &p, const double *values, const double *V,
+                             const int *mask, int groupbit, bool corrected, double *grad)
+{
+  const NeighList *list = p.neighbor_list();
+  const double *h = p.fluid_h();
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    if (groupbit && !(mask[i] & groupbit)) continue;
+    double acc[3 * NC] = {};
+    const double *fi = values + static_cast<bigint>(i) * NC;
+    p.for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
+      const double w = V[j] * (p.kernel.dw_dr(r, h[i]) / r);
+      const double *fj = values + static_cast<bigint>(j) * NC;
+      for (int a = 0; a < NC; ++a) {
+        const double wd = w * (fj[a] - fi[a]);
+        acc[3 * a] += wd * rij(0), acc[3 * a + 1] += wd * rij(1), acc[3 * a + 2] += wd * rij(2);
+      }
+    });
+    // each row is the gradient of one component: the correction acts on the derivative index
+    double *out = grad + static_cast<bigint>(i) * 3 * NC;
+    const double *C = p.cmat[i];
+    for (int a = 0; a < NC; ++a) {
+      const double gx = acc[3 * a], gy = acc[3 * a + 1], gz = acc[3 * a + 2];
+      if (corrected) {
+        out[3 * a] = C[0] * gx + C[3] * gy + C[4] * gz;
+        out[3 * a + 1] = C[3] * gx + C[1] * gy + C[5] * gz;
+        out[3 * a + 2] = C[4] * gx + C[5] * gy + C[2] * gz;
+      } else {
+        out[3 * a] = gx, out[3 * a + 1] = gy, out[3 * a + 2] = gz;
+      }
+    }
+  }
+}
+
 void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int groupbit,
                                   bool corrected) const
 {
@@ -536,40 +573,40 @@ void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int 
   if (ntot > MAX_GRADIENT_COMPONENTS)
     error->one(FLERR, "pair_style {}: gradient pass over {} components (at most {})", force->pair_style,
                ntot, MAX_GRADIENT_COMPONENTS);
-  const int *mask = atom->mask;
-  const double *h = fluid->h();
+  // the fields packed per atom (local + ghost) and the volumes, so that the neighbour loop runs
+  // over one contiguous record of a compile-time size
+  const int nall = atom->nlocal + atom->nghost;
+  const int nlocal = atom->nlocal;
   const double *rho = fluid->rho();
-  double acc[3 * MAX_GRADIENT_COMPONENTS], fi[MAX_GRADIENT_COMPONENTS];
-  for (int ii = 0; ii < list->inum; ++ii) {
-    const int i = list->ilist[ii];
+  grad_volume.resize(nall);
+  for (int i = 0; i < nall; ++i) grad_volume[i] = mass_of(i) / rho[i];
+  const double *packed = fields[0].value;
+  if (nfields > 1 || fields[0].ncomp != ntot) {
+    grad_packed.resize(static_cast<size_t>(nall) * ntot);
+    for (int i = 0; i < nall; ++i)
+      for (int c = 0, o = 0; c < nfields; ++c)
+        for (int a = 0; a < fields[c].ncomp; ++a, ++o)
+          grad_packed[static_cast<size_t>(i) * ntot + o] = fields[c].value[static_cast<size_t>(i) * fields[c].ncomp + a];
+    packed = grad_packed.data();
+  }
+  grad_out.resize(static_cast<size_t>(nlocal) * 3 * ntot);
+  double *out = grad_out.data();
+  switch (ntot) {
+    case 1: gradients_packed<1>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
+    case 3: gradients_packed<3>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
+    case 4: gradients_packed<4>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
+    case 6: gradients_packed<6>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
+    case 7: gradients_packed<7>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
+    default: gradients_packed<MAX_GRADIENT_COMPONENTS>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out);
+  }
+  // unpacked to each field's own layout
+  const int *mask = atom->mask;
+  for (int i = 0; i < nlocal; ++i) {
     if (groupbit && !(mask[i] & groupbit)) continue;
-    for (int c = 0, o = 0; c < nfields; ++c)
-      for (int a = 0; a < fields[c].ncomp; ++a) fi[o++] = fields[c].value[i * fields[c].ncomp + a];
-    for (int c = 0; c < 3 * ntot; ++c) acc[c] = 0.0;
-    for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
-      const double w = mass_of(j) / rho[j] * (kernel.dw_dr(r, h[i]) / r);
-      for (int c = 0, o = 0; c < nfields; ++c) {
-        const double *fj = fields[c].value + j * fields[c].ncomp;
-        for (int a = 0; a < fields[c].ncomp; ++a, ++o) {
-          const double wd = w * (fj[a] - fi[o]);
-          acc[3 * o] += wd * rij(0), acc[3 * o + 1] += wd * rij(1), acc[3 * o + 2] += wd * rij(2);
-        }
-      }
-    });
-    // each row is the gradient of one component: the correction acts on the derivative index
-    const double *C = cmat[i];
-    for (int c = 0, o = 0; c < nfields; ++c) {
-      double *out = fields[c].grad + static_cast<bigint>(i) * fields[c].grad_stride;
-      for (int a = 0; a < fields[c].ncomp; ++a, ++o) {
-        const double gx = acc[3 * o], gy = acc[3 * o + 1], gz = acc[3 * o + 2];
-        if (corrected) {
-          out[3 * a] = C[0] * gx + C[3] * gy + C[4] * gz;
-          out[3 * a + 1] = C[3] * gx + C[1] * gy + C[5] * gz;
-          out[3 * a + 2] = C[4] * gx + C[5] * gy + C[2] * gz;
-        } else {
-          out[3 * a] = gx, out[3 * a + 1] = gy, out[3 * a + 2] = gz;
-        }
-      }
+    const double *src = out + static_cast<size_t>(i) * 3 * ntot;
+    for (int c = 0; c < nfields; ++c) {
+      double *dst = fields[c].grad + static_cast<bigint>(i) * fields[c].grad_stride;
+      for (int a = 0; a < 3 * fields[c].ncomp; ++a) dst[a] = *src++;
     }
   }
 }
@@ -636,4 +673,9 @@ double PairHypDiff::memory_usage()
 {
   return static_cast<double>(nmax) * (6 * sizeof(double) + 2 * sizeof(double) + 5 * sizeof(int)) +
       static_cast<double>(support_j.capacity()) * (sizeof(int) + sizeof(double));
+}
+
+const double *PairHypDiff::fluid_h() const
+{
+  return fluid->h();
 }

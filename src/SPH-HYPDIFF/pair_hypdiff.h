@@ -97,6 +97,7 @@ class PairHypDiff : public Pair {
   void difference_gradient(const double *f, int groupbit, bool corrected, double *grad, int grad_stride) const;
   // Velocity gradient tensor; writes div v, curl v (4 columns). v must be valid for ghosts.
   void velocity_derivatives(double **v, int groupbit, bool corrected, double **out) const;
+  const double *fluid_h() const;
   double mass_of(int i) const { return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]; }
   class NeighList *neighbor_list() const { return list; }
 
@@ -121,6 +122,7 @@ class PairHypDiff : public Pair {
   enum CommStage { COMM_DENSITY, COMM_CMAT };
   CommStage comm_stage = COMM_DENSITY;
   std::vector<double> rbuf, mbuf, sbuf;
+  mutable std::vector<double> grad_volume, grad_packed, grad_out;    // scratch of field_gradients
   std::vector<int> jbuf;
   // own-support list of the last density pass: support_j/r[support_first[i] + k], k < support_num[i]
   std::vector<int> support_j;

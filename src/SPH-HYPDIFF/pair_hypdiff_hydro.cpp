@@ -325,12 +325,12 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
     // MHD state of i
     Vec3 Bi = Vec3::Zero(), dB_i = Vec3::Zero();
     Mat3 MBi;
-    double fbeta_i = 0.0, psi_i = 0.0;
+    double psi_i = 0.0, Vi = 0.0;
     if constexpr (MHD) {
       Bi = Vec3(bstate[i][0], bstate[i][1], bstate[i][2]);
       if constexpr (RECON) MBi = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(bgrad[i]);
-      fbeta_i = tensile ? tensile_factor(Pi, Bi.squaredNorm()) : 0.0;
       psi_i = cleaning ? ci * psistate[i] : 0.0;    // psi = c_h psi/c_h, c_h = the fast speed
+      Vi = vol[i];
     }
     const int npair = interacting_neighbours(i, half_list, pair_j);
     for (int k = 0; k < npair; ++k) {
@@ -339,7 +339,15 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
       const double rsq = rij.squaredNorm();
       const double r = std::sqrt(rsq);
       const double wi = 0.5 * kernel.dw_dr(r, hi) / r, wj = 0.5 * kernel.dw_dr(r, h[j]) / r;
-      const Vec3 gbar = pair_gradient<LESPH>(wi, Ci, wj, cmat[j], rij);
+      // the pair gradient; with MHD from its one-sided parts, which the cleaning needs apart
+      PairGradientParts parts;
+      Vec3 gbar;
+      if constexpr (MHD) {
+        parts = pair_gradient_parts<LESPH>(Ci, cmat[j], rij);
+        gbar = parts.gbar(wi, wj);
+      } else {
+        gbar = pair_gradient<LESPH>(wi, Ci, wj, cmat[j], rij);
+      }
       const Vec3 vj(vstate[j][0], vstate[j][1], vstate[j][2]);
       const Vec3 vij = vi - vj;
       const double hbar = 0.5 * (hi + h[j]);
@@ -364,21 +372,20 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
       dudt_hydro[j] += p.du_j;
       if constexpr (MHD) {
         const Vec3 Bj(bstate[j][0], bstate[j][1], bstate[j][2]);
-        const MHDPairBoth m = mhd_pair_both(mi, mj, rhoi, rho[j], Bi, Bj, vij, gbar);
+        const double Vj = vol[j];
+        const MHDPairBoth m = mhd_pair_both(Vi, Vj, Bi, Bj, vij, gbar);
         fpair += m.f_i;
         Vec3 dB_j = m.dB_j;
         dB_i += m.dB_i;
         if (tensile) {
-          const double fbeta_j = tensile_factor(pres[j], Bj.squaredNorm());
-          const TensilePair t = tensile_correction_both(mi, mj, rhoi, rho[j], Bi, Bj, gbar, fbeta_i, fbeta_j);
+          const TensilePair t = tensile_correction_both(Vi, Vj, Bi, Bj, gbar, fbeta[i], fbeta[j]);
           force_i += t.f_i;
           f[j][0] += t.f_j(0), f[j][1] += t.f_j(1), f[j][2] += t.f_j(2);
         }
         if (cleaning) {
           // the own gradients g_i = C_i grad_i W(h_i), g_j = C_j grad_i W(h_j): gbar = (g_i + g_j)/2
-          const Vec3 gi = pair_gradient<LESPH>(2.0 * wi, Ci, 0.0, cmat[j], rij);
-          const Vec3 gj = pair_gradient<LESPH>(0.0, Ci, 2.0 * wj, cmat[j], rij);
-          const CleaningPair c = cleaning_pair_both(mi / rhoi, mj / rho[j], psi_i, cj * psistate[j], gi, gj);
+          const CleaningPair c = cleaning_pair_both(Vi, Vj, psi_i, cj * psistate[j], (2.0 * wi) * parts.Ci_r,
+                                                    (2.0 * wj) * parts.Cj_r);
           dB_i += c.dB_i;
           dB_j += c.dB_j;
         }
@@ -393,7 +400,7 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
           }
           // rhat . [grad_i W(h_i) + grad_i W(h_j)]/2 = (w_i + w_j) r  (<= 0)
           const ResistivityPair rp =
-              resistivity_pair_both(mi, mj, rhoi, rho[j], resist_alpha, vsig, (wi + wj) * r, dB, dBs);
+              resistivity_pair_both(Vi, Vj, inv_rho[i], inv_rho[j], resist_alpha, vsig, (wi + wj) * r, dB, dBs);
           dB_i += rp.dB_i;
           dB_j += rp.dB_j;
           du_i += rp.du_i;
@@ -449,11 +456,20 @@ void PairHypDiffHydro::force_pass(int, int)
     csnd[i] = ideal_gas_sound_speed(ustate[i], gamma);
     dudt_hydro[i] = 0.0;
   }
-  if (mhd)
+  if (mhd) {
+    // per atom once, so that the MHD pair terms have no division: V = m/rho, 1/rho, f(beta)
+    vol.resize(nall);
+    inv_rho.resize(nall);
+    fbeta.resize(nall);
     for (int i = 0; i < nall; ++i) {
-      csnd[i] = fast_speed(csnd[i], Vec3(bstate[i][0], bstate[i][1], bstate[i][2]), rho[i]);
+      const Vec3 B(bstate[i][0], bstate[i][1], bstate[i][2]);
+      csnd[i] = fast_speed(csnd[i], B, rho[i]);
+      inv_rho[i] = 1.0 / rho[i];
+      vol[i] = mass_of(i) * inv_rho[i];
+      fbeta[i] = tensile ? tensile_factor(pres[i], B.squaredNorm()) : 0.0;
       dBdt[i][0] = dBdt[i][1] = dBdt[i][2] = 0.0;
     }
+  }
 
   bad_u_atom = 0;
   const bool lesph = gradient == Gradient::LESPH;

@@ -91,6 +91,7 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   double *psistate = nullptr;   // psi/c_h used by the force pass (mhd, clean; local + ghost)
   double **bgrad = nullptr;     // M_B (9, row-major dB_a/dx_b) (mhd; local + ghost with recon)
   std::vector<double> pres, csnd;    // P and c_s (c_fast with MHD) of local + ghost atoms
+  std::vector<double> vol, inv_rho, fbeta;    // MHD: m/rho, 1/rho, Borve f(beta) of local + ghost atoms
   std::vector<int> pair_j;           // the interacting neighbours of one atom (force pass)
   int field_B = -1, field_psi = -1;  // registry entries of fix hypdiff/fluid (mhd yes)
   enum HydroStage { STAGE_ENGINE, STAGE_STATE, STAGE_GRADIENTS };
