@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Benchmark (not a test): the cost of SPMHD (pair_style hypdiff/hydro mhd yes) per particle-step
-# against the same hydro without it, on the same particles, and (with BASE_LMP) the cost of the
-# fluid-core restructuring and of MHD compiled in but not declared: the same hydro inputs on a
-# binary built from an earlier commit. Variants are interleaved and repeated (REPEAT); the table
-# gives the minimum and the median of each.
+# against the same hydro without it, on the same particles, and (with BASE_LMP) the cost of MHD
+# compiled in but not declared: the same hydro inputs on a binary built from the commit before
+# MHD (bench_versions.sh compares more inputs that way). Variants are interleaved and repeated
+# (REPEAT); the table gives the minimum and the median of each.
 #
 #   bash bench/bench_mhd.sh [LMP] [NSTEPS]
 #

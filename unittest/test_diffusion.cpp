@@ -81,7 +81,7 @@ TEST(FluxKick, UnconditionallyStableAndExactRelaxationFixedPoint)
 
 TEST(Speeds, Eq12Readings)
 {
-  const double cs = sound_speed(0.9, 5.0 / 3.0);    // gamma (gamma-1) u = 1
+  const double cs = ideal_gas_sound_speed(0.9, 5.0 / 3.0);    // gamma (gamma-1) u = 1
   EXPECT_NEAR(cs, 1.0, 1e-15);
   // (a) min: the signal speed when slower, the capped sound speed when the signal is faster
   EXPECT_NEAR(dissipation_speed(0.01, 0.1, cs, 1.0, SpeedRule::MIN), std::sqrt(0.1), 1e-15);

@@ -545,7 +545,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
     double cs = 0.0;
     if (need_cs) {
       if (!(ugas[i] > 0.0) && !badcs) badcs = atom->tag[i], badu = ugas[i];
-      cs = sound_speed(std::max(ugas[i], 0.0), gamma);
+      cs = ideal_gas_sound_speed(ugas[i], gamma);
     }
     vdiss[i] = a > 0.0 ? dissipation_speed(kpar[i], tau[i], cs, beta, speed_rule) : 0.0;
     const double kmax = std::max(kpar[i], kperp[i]);

@@ -11,6 +11,7 @@
 #ifndef LMP_HYPDIFF_DIFFUSION_H
 #define LMP_HYPDIFF_DIFFUSION_H
 
+#include "hypdiff_eos.h"
 #include "hypdiff_geometry.h"
 
 #include <algorithm>
@@ -71,12 +72,6 @@ inline double flux_kick(double F, double G, double dt_kick, double tau)
   if (!(tau > 0.0)) return -G;
   const double s = dt_kick / tau;
   return (F - s * G) / (1.0 + s);
-}
-
-// Sound speed of the gas, c_s = sqrt(gamma (gamma - 1) u).
-inline double sound_speed(double u, double gamma)
-{
-  return std::sqrt(gamma * (gamma - 1.0) * u);
 }
 
 // Eq. 12, the speed in the dissipation term. Readings (physics.md §2, prototype-findings §4):

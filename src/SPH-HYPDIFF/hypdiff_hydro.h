@@ -16,6 +16,7 @@
 #ifndef LMP_HYPDIFF_HYDRO_H
 #define LMP_HYPDIFF_HYDRO_H
 
+#include "hypdiff_eos.h"
 #include "hypdiff_geometry.h"
 #include "hypdiff_limiter.h"
 
@@ -24,9 +25,7 @@
 
 namespace HypDiff {
 
-// ---- ideal gas ----
-HYPDIFF_PAIR_INLINE double ideal_gas_pressure(double rho, double u, double gamma) { return (gamma - 1.0) * rho * u; }
-HYPDIFF_PAIR_INLINE double ideal_gas_sound_speed(double u, double gamma) { return std::sqrt(gamma * (gamma - 1.0) * std::max(u, 0.0)); }
+// ---- ideal gas: hypdiff_eos.h ----
 
 // ---- Balsara (1995) switch: f = |div v| / (|div v| + |curl v| + 1e-4 c/h) ----
 inline double balsara_switch(double divv, double curlv, double c, double h)
