@@ -4,6 +4,7 @@
 #   BENCH ROOT LMP NSTEPS RANKS REP HC_FACTOR MPIRUN GLASS RESULTS LOGS WORK H
 #   run NAME RANKS NSTEPS INPUT -var...   one LAMMPS run, log in $LOGS/NAME_npRANKS.log
 #   usps LOG                              us per particle-step of the log's last run
+#   stats PREFIX RANKS                    "min median" of usps over the REPEAT repeats of a run
 #   machine_header ARGS...                the date / commit / machine / load lines of a result
 BENCH="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 ROOT="$(cd "$BENCH/.." && pwd)"
@@ -34,6 +35,12 @@ run() {    # name ranks nsteps input -var...
   (cd "$WORK" && "$MPIRUN" --oversubscribe -np "$np" "$LMP" -in "$BENCH/inputs/$input" \
      -var rep "$REP" -var nsteps "$nsteps" "$@" -log "$LOGS/${name}_np${np}.log" -screen none) ||
     { echo "$NAME: $name np=$np failed, see $LOGS/${name}_np${np}.log" >&2; exit 1; }
+}
+# stats PREFIX NP: "min median" of us per particle-step over the repeats PREFIX_r1..r$REPEAT
+stats() {
+  local prefix="$1" np="$2" r
+  for r in $(seq 1 "${REPEAT:-1}"); do usps "$LOGS/${prefix}_r${r}_np${np}.log"; echo; done |
+    sort -g | awk '{a[NR]=$1} END {m=(NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2; printf "%s %s", a[1], m}'
 }
 usps() { awk '/^Loop time of/ {t=$4; s=$9; n=$12} END {printf "%.4g", t/(s*n)*1e6}' "$1"; }
 machine_header() {

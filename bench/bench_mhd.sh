@@ -36,11 +36,6 @@ for np in $RANKS; do
 done
 LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg)"
 
-stats() {    # prefix np -> "min median"
-  local prefix="$1" np="$2" r
-  for r in $(seq 1 "$REPEAT"); do usps "$LOGS/${prefix}_r${r}_np${np}.log"; echo; done |
-    sort -g | awk '{a[NR]=$1} END {m=(NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2; printf "%s %s", a[1], m}'
-}
 OUT="$RESULTS/mhd_vs_hydro.md"
 {
   echo "# SPMHD step against the hydro step (pair_style hypdiff/hydro mhd yes / no)"

@@ -39,7 +39,9 @@ export CCACHE_BASEDIR="$root"
 # ---- configure and build (the LAMMPS source is fetched, verified and cached by CMake) ----
 cmake_args=(-S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release)
 [ -n "${LAMMPS_SOURCE_DIR:-}" ] && cmake_args+=(-DLAMMPS_SOURCE_DIR="$LAMMPS_SOURCE_DIR")
-cmake "${cmake_args[@]}" > "$BUILD_DIR.configure.log" 2>&1 || { cat "$BUILD_DIR.configure.log"; exit 1; }
+# the configure log goes into the build folder: a clean clone stays clean
+mkdir -p "$BUILD_DIR"
+cmake "${cmake_args[@]}" > "$BUILD_DIR/configure.log" 2>&1 || { cat "$BUILD_DIR/configure.log"; exit 1; }
 cmake --build "$BUILD_DIR" -j "$JOBS"
 echo "bootstrap: built $BUILD_DIR/lmp"
 

@@ -25,7 +25,8 @@ add_test(NAME mpi_ranks_and_restart
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_mpi_restart.sh $<TARGET_FILE:lmp> ${TEST_DATA})
 add_test(NAME install_sh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install_sh.sh ${SPH_HYPDIFF_DIR})
 
-# the diffusion examples at small N: thresholds, convergence, leak, conservation (~1 min)
+# the diffusion, hydro (Sod) and MHD (Alfven, field loop, Orszag-Tang) examples at small N:
+# thresholds, convergence, leak, conservation (~3 min)
 add_test(NAME examples_diffusion
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_examples.py $<TARGET_FILE:lmp>
                  ${CMAKE_SOURCE_DIR}/examples)

@@ -1,16 +1,21 @@
 #!/usr/bin/env python3
-"""Example-based regression tests of the diffusion examples at small N (tests.md §1-3).
+"""Example-based regression tests of the diffusion, hydro and MHD examples at small N (tests.md §1-3).
 
 usage: test_examples.py LMP EXAMPLES_DIR
 Runs the slab (both orientations), ring (N = 32, 64) and pulse (N = 16, 32) examples with LESPH +
 reconstruction (and the slab without), parses their RESULT lines and checks: L1 below thresholds
 measured on this code (margins ~10 %, stated next to each), convergence (L1 at 2N clearly below
 L1 at N), perpendicular leak reduced by reconstruction, and energy conservation to round-off.
+Then the Sod shock tube (nx = 32, 64) and the SPMHD examples at their smallest sizes (~25 s on one
+core): the Alfven wave (aligned nx = 16, 32 and rotated nx = 16: L1 of B_perp, convergence, energy
+drift), the field loop on the lattice (exact transport without cleaning; what cleaning costs) and
+the Orszag-Tang vortex to t = 0.5 (the divergence error, lower with cleaning).
 """
 import os
 import subprocess
 import sys
 import tempfile
+import time
 
 failures = []
 
@@ -28,14 +33,77 @@ def run(lmp, folder, inp, **vars):
         print(p.stdout[-3000:], p.stderr[-3000:])
         raise SystemExit(f"FAIL: {inp} {vars} did not finish")
     res = dict(kv.split("=", 1) for kv in line.split()[1:])
-    print(f"{inp} {vars}: " + " ".join(f"{k}={res[k]}" for k in ("L1", "drift", "steps", "energy_drift") if k in res))
-    return {k: (float(v) if k not in ("test", "tag") else v) for k, v in res.items()}
+    print(f"{inp} {vars}: " + " ".join(f"{k}={res[k]}" for k in ("L1", "drift", "steps", "energy_drift", "time",
+                                                                  "Emag_ratio", "divb_mean") if k in res))
+    return {k: (number(v) if k not in ("test", "tag") else v) for k, v in res.items()}
+
+
+def number(v):
+    try:
+        return float(v)
+    except ValueError:    # words (the Alfven wave's geom=aligned)
+        return v
 
 
 def check(cond, what):
     print(("ok   " if cond else "FAIL ") + what)
     if not cond:
         failures.append(what)
+
+
+def mhd(lmp, ex):
+    """SPMHD (pair_style hypdiff/hydro mhd yes) at the examples' smallest sizes, their defaults
+    otherwise (LESPH, recon no, clean yes, resist_alpha 1 cross, 64 neighbours)."""
+    t0 = time.monotonic()
+    # Alfven wave, one period: L1 of B_perp against the exact (translated) wave, from the dump
+    alfven = os.path.join(ex, "alfven")
+    sys.path.insert(0, alfven)
+    from alfven_error import analyse
+    aw = {}
+    for geom, nx in (("aligned", 16), ("aligned", 32), ("rotated", 16)):
+        out = tempfile.mkdtemp(prefix="hypdiff_alfven_")
+        r = run(lmp, alfven, "in.alfven", geom=geom, nx=nx, out=out)
+        a = analyse(os.path.join(out, r["tag"] + ".dump"))
+        print(f"alfven {geom} nx={nx}: L1_Bperp {a['L1_Bperp']:.4g} amp_ratio {a['amp_ratio']:.4f} "
+              f"phase_lag {a['phase_lag']:+.4f} (t = {a['time']:.4f})")
+        aw[geom, nx] = (r, a)
+    # measured 1.568e-2 / 4.444e-3 (aligned nx = 16 / 32), 1.513e-2 (rotated nx = 16)
+    check(aw["aligned", 16][1]["L1_Bperp"] < 0.0172,
+          f"alfven aligned nx=16 L1_Bperp {aw['aligned', 16][1]['L1_Bperp']:.4g} < 0.0172")
+    check(aw["aligned", 32][1]["L1_Bperp"] < 0.0049,
+          f"alfven aligned nx=32 L1_Bperp {aw['aligned', 32][1]['L1_Bperp']:.4g} < 0.0049")
+    check(aw["aligned", 32][1]["L1_Bperp"] < 0.4 * aw["aligned", 16][1]["L1_Bperp"],
+          f"alfven converges: L1(32) {aw['aligned', 32][1]['L1_Bperp']:.4g} < 0.4 L1(16) (measured 0.28 L1(16))")
+    check(aw["rotated", 16][1]["L1_Bperp"] < 0.0167,
+          f"alfven rotated nx=16 L1_Bperp {aw['rotated', 16][1]['L1_Bperp']:.4g} < 0.0167")
+    # measured 8.2e-5, 1.9e-5, 8.0e-5 (positive, ~dt^2: KDK with the adaptive step)
+    for (geom, nx), lim in ((("aligned", 16), 1e-4), (("aligned", 32), 2.5e-5), (("rotated", 16), 1e-4)):
+        dr = aw[geom, nx][0]["energy_drift"]
+        check(abs(dr) < lim, f"alfven {geom} nx={nx}: energy drift {dr:.2e} below {lim:.1e}")
+    # field loop on the lattice (n = 16: 32 x 16 x 4), one crossing: the uniform flow moves the
+    # lattice rigidly, so without cleaning the field is carried exactly
+    loop = os.path.join(ex, "field_loop")
+    fno = run(lmp, loop, "in.field_loop", n=16, clean="no", tmid=1, tend=1)
+    fyes = run(lmp, loop, "in.field_loop", n=16, clean="yes", tmid=1, tend=1)
+    # measured 0.999997 (clean no), 0.979368 (clean yes: it removes the initial div B of the
+    # discretised loop, mean h|div B|/|B| 4.95e-2 -> 1.00e-2, at the cost of 2 % of E_mag)
+    check(fno["Emag_ratio"] > 0.9999, f"field loop, clean no: E_mag/E_mag(0) {fno['Emag_ratio']:.6f} > 0.9999 after one crossing")
+    check(fyes["Emag_ratio"] > 0.975, f"field loop, clean yes: E_mag/E_mag(0) {fyes['Emag_ratio']:.6f} > 0.975 after one crossing")
+    check(fyes["divb_mean"] < 0.011, f"field loop, clean yes: mean h|div B|/|B| {fyes['divb_mean']:.3e} < 0.011")
+    check(fyes["divb_mean"] < 0.3 * fno["divb_mean"],
+          f"field loop: cleaning cuts div B: {fyes['divb_mean']:.3e} < 0.3 x {fno['divb_mean']:.3e} (clean no)")
+    # Orszag-Tang vortex, n = 16 (16 x 16 x 4), to t = 0.5 (the first RESULT line, at tmap)
+    ot = os.path.join(ex, "orszag_tang")
+    oyes = run(lmp, ot, "in.orszag_tang", n=16, clean="yes", tmap=0.5, tend=0.5)
+    ono = run(lmp, ot, "in.orszag_tang", n=16, clean="no", tmap=0.5, tend=0.5)
+    for r in (oyes, ono):
+        check(r["time"] >= 0.5, f"{r['tag']}: reached t = {r['time']:.4g} >= 0.5")
+    # measured 1.041e-1 (clean yes), 1.344e-1 (clean no)
+    check(oyes["divb_mean"] < 0.115, f"orszag-tang n=16, clean yes: mean h|div B|/|B| {oyes['divb_mean']:.3e} < 0.115")
+    check(ono["divb_mean"] < 0.148, f"orszag-tang n=16, clean no: mean h|div B|/|B| {ono['divb_mean']:.3e} < 0.148")
+    check(oyes["divb_mean"] < ono["divb_mean"],
+          f"orszag-tang n=16: cleaning lowers div B: {oyes['divb_mean']:.3e} < {ono['divb_mean']:.3e} (measured ratio 0.77)")
+    print(f"MHD checks: {time.monotonic() - t0:.1f} s")
 
 
 def main():
@@ -83,6 +151,7 @@ def main():
     # measured 2.03e-2 / 1.31e-2 (LESPH + recon)
     check(l1[32] < 0.0225, f"sod nx=32 L1(rho) {l1[32]:.4g} < 0.0225")
     check(l1[64] < 0.75 * l1[32], f"sod converges: L1(64) {l1[64]:.4g} < 0.75 L1(32)")
+    mhd(lmp, ex)
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1

@@ -30,7 +30,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
-from plotlib import binned_mean, read_dump as _read_dump  # noqa: E402
+from plotlib import binned_mean, plot_exact, scatter_particles, read_dump as _read_dump  # noqa: E402
 
 
 def read_dump(path):
@@ -95,20 +95,10 @@ def main():
         titles.append(f"{lab} (t = {t:.4g}, {len(x)} particles): L1 rho {l1[0]:.3e}, "
                       f"v {l1[1]:.3e}, P {l1[2]:.3e}")
 
-        if t0 is None:
-            t0 = t
-            ex_f = exact(xfine, t, args.gamma)
-            for c, ax in enumerate(axes):
-                ax.plot(xfine, ex_f[c], color="k", lw=1.2, zorder=3, label=f"exact, t = {t:.4g}")
-        elif abs(t - t0) > 1e-9 * abs(t0):
-            ex_f = exact(xfine, t, args.gamma)
-            for c, ax in enumerate(axes):
-                ax.plot(xfine, ex_f[c], color=color, lw=0.8, ls="--", zorder=3,
-                        label=f"exact, t = {t:.4g}")
+        t0 = plot_exact(axes, xfine, lambda tt: exact(xfine, tt, args.gamma), t, t0, color)
+        if single:
+            scatter_particles(axes, x, q)
         for c, ax in enumerate(axes):
-            if single:
-                ax.scatter(x, q[c], s=1, color="0.6", alpha=0.3, rasterized=True,
-                           label="particles")
             ax.plot(mid, binned_mean(x, q[c], edges), color=color, lw=1.4,
                     drawstyle="steps-mid", zorder=4, label=f"{lab} (mean over y, z)")
 

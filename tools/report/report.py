@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Error-versus-runtime report for SPH-HYPDIFF (tests.md sections 1-3 and 7).
 
-One command runs the slab, ring and pulse examples over a set of variants and resolutions,
+One command runs the slab, ring and pulse examples (and the hydro examples Sod, Sedov, the
+hydrostatic atmosphere, and the SPMHD Alfven wave) over a set of variants and resolutions,
 collects the RESULT lines, timings and dumps, and writes a Markdown report with PNG figures:
 
     /usr/bin/python3 tools/report/report.py --mode quick            # default, ~minutes on 2 cores
@@ -32,8 +33,10 @@ import time
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 DIFF_TESTS = ("slab", "ring", "pulse")              # diffusion (RESULT line with L1)
 HYDRO_TESTS = ("sod", "sedov", "hydrostatic")       # hydro (RESULT line; errors from the dumps)
-TESTS = DIFF_TESTS + HYDRO_TESTS
-GROUPS = {"diffusion": DIFF_TESTS, "hydro": HYDRO_TESTS}   # --only aliases
+MHD_TESTS = ("alfven",)                             # SPMHD (RESULT line; errors from the dumps)
+FLUID_TESTS = HYDRO_TESTS + MHD_TESTS               # fix hypdiff/fluid runs (segmented logs)
+TESTS = DIFF_TESTS + HYDRO_TESTS + MHD_TESTS
+GROUPS = {"diffusion": DIFF_TESTS, "hydro": HYDRO_TESTS, "mhd": MHD_TESTS}   # --only aliases
 VARIANTS = [("sph", "no"), ("sph", "yes"), ("lesph", "no"), ("lesph", "yes")]
 BEST = ("lesph", "yes")
 # slab resolutions of the no-reconstruction variants in quick mode (the recon variants get 8, 16, 32)
@@ -53,6 +56,15 @@ SEDOV_RINJ_ABS = "0.155"
 HS_QUICK = [(8, g, r, "0", {}) for g, r in VARIANTS]
 HS_FULL = [(8, g, r, "0", {}) for g, r in VARIANTS] + [(8, "lesph", "yes", "1", {})]
 HS_SMOKE = [(8, "lesph", "yes", "0", {"tend": "1.7320508"})]
+# Alfven wave runs: (geom, nx, gradient, recon). Aligned: nx x 6 x 6 particles, ~4.4 nx steps
+# (0.8 / 1.9 / 5.5 / 22 s process wall at nx = 16 / 32 / 64 / 128); rotated: 12 round(nx sqrt(5)/2)^2
+# particles (2.6 / 18 / 143 s at nx = 16 / 32 / 64), examples/alfven/README.md
+ALFVEN_VARIANTS = [("lesph", "no"), ("sph", "no")]
+ALFVEN_QUICK = [("aligned", nx, g, r) for g, r in ALFVEN_VARIANTS for nx in (16, 32, 64)] + \
+    [("rotated", nx, "lesph", "no") for nx in (16, 32)]
+ALFVEN_FULL = [("aligned", nx, g, r) for g, r in ALFVEN_VARIANTS for nx in (16, 32, 64, 128)] + \
+    [("rotated", nx, "lesph", "no") for nx in (16, 32, 64)]
+ALFVEN_SMOKE = [("aligned", 16, "lesph", "no")]
 
 
 def slab_res(x):
@@ -118,6 +130,8 @@ class Run:
                 t += "_r%s" % p["rinj_abs"]
         elif self.test == "hydrostatic":
             t = "hs_nx%s_%s_recon%s_c%s_n%s" % (p["nx"], p["gradient"], p["recon"], p["conduct"], p["nngb"])
+        elif self.test == "alfven":
+            t = "alfven_%s_nx%s_%s_recon%s_n%s" % (p["geom"], p["nx"], p["gradient"], p["recon"], p["nngb"])
         elif self.test == "ring":
             t = "ring_N%s_%s_recon%s_%s_n%s_tau%s_%s" % (p["N"], p["gradient"], p["recon"],
                                                         p["dtensor"], p["nngb"], p["tau"], p["mode"])
@@ -126,7 +140,7 @@ class Run:
                                                       p["nngb"], p["tau"], p["mode"])
         if p.get("mode") == "parabolic":
             t += "_cpar%s" % p["cpar"]
-        if self.test in HYDRO_TESTS and "tend" in p:      # shortened runs (smoke; hydrostatic quick)
+        if self.test in FLUID_TESTS and "tend" in p:      # shortened runs (smoke; hydrostatic quick)
             t += "_t%s" % p["tend"]
         return t
 
@@ -140,6 +154,10 @@ class Run:
             return 256 * int(p["nx"])                      # 16 x 16 x nx
         if self.test == "hydrostatic":
             return 36 * int(p["nx"]) ** 2                  # nx x 9 x 4 nx (frozen layer included)
+        if self.test == "alfven":
+            if p["geom"] == "rotated":                     # 2 ny x ny x 6, ny = round(nx sqrt(5)/2)
+                return 12 * int(round(int(p["nx"]) * math.sqrt(5.0) / 2.0)) ** 2
+            return 36 * int(p["nx"])                       # nx x 6 x 6
         return int(p["N"]) ** 3
 
     def hydro_cost(self):
@@ -161,6 +179,12 @@ class Run:
                 # tend 0.01 (the smoke run): 17 steps, 2.2 s against 7.6 s for tend 0.05
                 t = 0.5 + (t - 0.5) * 0.25 * float(p["tend"]) / 0.01
             return t
+        if self.test == "alfven":
+            # ~4.4 nx steps to t = 1 (72 at nx = 16, 281 at 64), 8-8.5 us per particle-step with the
+            # set-up and the dump (process wall, examples/alfven/README.md: aligned nx = 64 5.5 s,
+            # rotated nx = 32 18 s, nx = 64 143 s)
+            tend = float(p.get("tend", 1.0))
+            return 0.5 + self.npart() * 4.4 * float(p["nx"]) * tend * 8.5e-6
         # hydrostatic
         nx = float(p["nx"])
         tend = float(p.get("tend", input_defaults("hydrostatic").get("tend", 8.66)))
@@ -171,7 +195,7 @@ class Run:
 
     def est_cost(self, cpar_guess=0.4):
         """Rough single-core seconds, only for ordering the queue and the dry-run total."""
-        if self.test in HYDRO_TESTS:
+        if self.test in FLUID_TESTS:
             return self.hydro_cost()
         p = self.params
         nngb = float(p.get("nngb", 64))
@@ -220,6 +244,7 @@ def build_plan(mode, only):
         S["sod_nx"], S["sod_nx_best_extra"] = [32, 64, 128, 256], []
         S["sedov"] = [(16, {}), (32, {"rinj_abs": SEDOV_RINJ_ABS})]
         S["hs"] = HS_FULL
+        S["alfven"] = ALFVEN_FULL
     elif mode in ("quick", "issue"):
         S["ring_N"] = [32, 64]
         S["ring_N_best_extra"] = [128]       # LESPH + recon only
@@ -236,6 +261,7 @@ def build_plan(mode, only):
         S["sod_nx"], S["sod_nx_best_extra"] = SOD_NX_QUICK, SOD_NX_QUICK_BEST_EXTRA
         S["sedov"] = [(16, {})]
         S["hs"] = HS_QUICK
+        S["alfven"] = ALFVEN_QUICK
         if mode == "issue":
             # quick's set plus what tests.md's ">= 3 resolutions for every variant" needs: ring
             # N = 128 for all four variants (the parabolic baseline already has N = 128 in quick)
@@ -265,6 +291,7 @@ def build_plan(mode, only):
         S["sod_nx"], S["sod_nx_best_extra"] = [], [16]
         S["sedov"] = [(16, {"tend": "0.01"})]
         S["hs"] = HS_SMOKE
+        S["alfven"] = ALFVEN_SMOKE         # aligned nx = 16, LESPH (about 1 s)
     else:
         raise SystemExit("unknown mode %s" % mode)
     S["nngb_set"] = [32, 64, 128]
@@ -331,6 +358,10 @@ def build_plan(mode, only):
         for nx, g, r, c, extra in S["hs"]:
             add("hydrostatic", nx=nx, gradient=g, recon=r, conduct=c, nngb=64, **extra)
 
+    if "alfven" in only:
+        for geom, nx, g, r in S["alfven"]:
+            add("alfven", geom=geom, nx=nx, gradient=g, recon=r, nngb=64)
+
     if "pulse" in only:
         pt = S["pulse_tau"]
         variants = VARIANTS if mode != "smoke" else [BEST]
@@ -362,16 +393,17 @@ HIST_RE = re.compile(r"^HIST (.*)$", re.M)
 
 def has_result(test, parsed):
     """Whether a parsed log has the test's RESULT line (the diffusion tests print L1 in it; the
-    hydro tests' errors are computed from the dump afterwards)."""
-    if test in HYDRO_TESTS:
+    hydro and MHD tests' errors are computed from the dump afterwards)."""
+    if test in FLUID_TESTS:
         return parsed.get("test") == test and "steps" in parsed
     return "L1" in parsed
 
 
 def parse_log(text, test=None):
     """RESULT fields, the last Loop time line, and the first/last thermo row of the timed run.
-    Hydro tests may run in several segments (the hydrostatic atmosphere's reports every buoyancy
-    time; Sedov runs once, its cutoff growing inside the run): their loop_time / loop_steps are the sums over the runs with
+    Hydro and MHD tests may run in several segments (the hydrostatic atmosphere's reports every buoyancy
+    time; Sedov runs once, its cutoff growing inside the run; the Alfven wave has a `run 0` before
+    and after its timed run): their loop_time / loop_steps are the sums over the runs with
     steps (for Sod, one run: its Loop time); their HIST lines are kept as the list `hist`."""
     out = {}
     m = RESULT_RE.findall(text)
@@ -394,12 +426,12 @@ def parse_log(text, test=None):
         out["loop_time"] = float(t)
         out["procs"] = int(procs)
         out["loop_steps"] = int(steps)
-        if test in HYDRO_TESTS:
+        if test in FLUID_TESTS:
             timed = [l for l in loops if int(l[2]) > 0]
             out["loop_time"] = sum(float(l[0]) for l in timed)
             out["loop_steps"] = sum(int(l[2]) for l in timed)
             out["loop_runs"] = len(timed)
-    if test in HYDRO_TESTS:
+    if test in FLUID_TESTS:
         hist = []
         for line in HIST_RE.findall(text):
             h = {}
@@ -475,7 +507,7 @@ def execute(run, lmp, rundir, timeout, reuse):
                 res["dump"] = dump if os.path.exists(dump) else None
                 analyse_hydro(res)
                 return res
-    for f in [logf, outf] + [os.path.join(rundir, run.tag + e) for e in (".dump", ".time", ".hist")]:
+    for f in [logf, outf] + [os.path.join(rundir, run.tag + e) for e in (".dump", ".time", ".hist", ".info")]:
         if os.path.exists(f):
             os.remove(f)
     env = dict(os.environ, OMP_NUM_THREADS="1")
@@ -527,7 +559,8 @@ def execute(run, lmp, rundir, timeout, reuse):
 
 
 def example_module(test, name):
-    """Import an analysis script of examples/<test>/ (sod_compare, plot_sod, sedov_analysis)."""
+    """Import an analysis script of examples/<test>/ (sod_compare, plot_sod, sedov_analysis,
+    alfven_error)."""
     import importlib
     d = os.path.join(REPO, "examples", test)
     if d not in sys.path:
@@ -544,16 +577,24 @@ def dump_time(dump):
 def analyse_hydro(res):
     """Errors of an ok hydro run from its dump, with the examples' own analysis scripts: Sod:
     sod_compare.l1_errors against the exact Riemann solution at the time in <dump>.time; Sedov:
-    sedov_analysis.analyse (shock radius, peak density, L1_rho). The hydrostatic atmosphere needs
-    none (its HIST/RESULT lines are the measurement). A failure marks the run FAILED with the
-    reason (the LAMMPS run itself is kept: --reuse does not rerun it)."""
+    sedov_analysis.analyse (shock radius, peak density, L1_rho); Alfven wave: alfven_error.analyse
+    (L1 of B_perp, amplitude ratio and phase lag against the exact wave at the time in <dump>.info).
+    The hydrostatic atmosphere needs none (its HIST/RESULT lines are the measurement). A failure
+    marks the run FAILED with the reason (the LAMMPS run itself is kept: --reuse does not rerun it)."""
     test = res.get("test")
-    if res.get("status") != "ok" or test not in ("sod", "sedov"):
+    if res.get("status") != "ok" or test not in ("sod", "sedov", "alfven"):
         return
     try:
         dump = res.get("dump")
         if not dump:
             raise RuntimeError("no dump written")
+        if test == "alfven":
+            a = example_module("alfven", "alfven_error").analyse(dump)
+            res["t_end"] = float(a["time"])
+            res["per_wavelength"] = float(a["n"])
+            for k in ("L1_B1", "L1_Bz", "L1_Bperp", "amp_ratio", "phase_lag", "L1_Bpar", "L1_vperp"):
+                res[k] = float(a[k])
+            return
         t = dump_time(dump)
         res["t_end"] = t
         if test == "sod":
@@ -685,6 +726,8 @@ def headline(res):
         return "L1_rho", res.get("L1_rho")
     if res.get("test") == "hydrostatic":
         return "max|v|/cs", res.get("mach_max")
+    if res.get("test") == "alfven":
+        return "L1_Bperp", res.get("L1_Bperp")
     return "L1", res.get("L1")
 
 
@@ -1035,7 +1078,7 @@ class Report:
                    "Sod nx = 128 for every variant, so that every variant of the slab, the ring and the Sod "
                    "tube has at least three resolutions.")
             self.w()
-        self.w("Wall time in the tables is LAMMPS' `Loop time` of the timed run (the diffusion or hydro "
+        self.w("Wall time in the tables is LAMMPS' `Loop time` of the timed run (the diffusion, hydro or MHD "
                "steps only; set-up, glass replication and the dump are excluded; the hydrostatic "
                "atmosphere, which runs in segments (its reports), gives the sum over the segments; the whole-process wall time is in results.json/csv as `wall`). With %d runs at "
                "a time on a shared machine the timings include contention for cores and memory bandwidth. "
@@ -1043,8 +1086,8 @@ class Report:
                    self.args.jobs,
                    " For the diffusion tests L1, L2, Linf are plain particle averages of |u - exact| "
                    "(compute hypdiff/error)." if any(t in DIFF_TESTS for t in self.args.only) else "",
-                   " The hydro tests' errors are computed from their final dumps by the examples' analysis "
-                   "scripts (see each section)." if any(t in HYDRO_TESTS for t in self.args.only) else ""))
+                   " The hydro and MHD tests' errors are computed from their final dumps by the examples' "
+                   "analysis scripts (see each section)." if any(t in FLUID_TESTS for t in self.args.only) else ""))
         self.w()
 
     @staticmethod
@@ -1262,65 +1305,73 @@ class Report:
         return float(np.sum(np.abs(np.diff(u)))) / te if te > 0 else float("nan")
 
     # ring / pulse shared pieces -----------------------------------------------------------------
-    def conv_table(self, test, groups):
-        """groups: list of (label, list of results over N). Slopes table."""
-        self.w("| variant | N values | points | p (L1 ~ N^-p, least squares) | p between the last two N |")
+    def conv_table(self, test, groups, y="L1", x=None, xname="N"):
+        """groups: list of (label, list of results over N). Slopes table of the error y against
+        x(result) (default: the parameter N), named xname."""
+        x = x or (lambda r: int(r["params"]["N"]))
+        self.w("| variant | %s values | points | p (%s ~ %s^-p, least squares) | p between the last two %s |"
+               % (xname, y, xname, xname))
         self.w("|---|---|---|---|---|")
         slopes = {}
         for label, rs in groups:
             rs = [r for r in rs if self.ok(r)]
-            rs.sort(key=lambda r: int(r["params"]["N"]))
-            Ns = [int(r["params"]["N"]) for r in rs]
-            L1 = [r["L1"] for r in rs]
+            rs.sort(key=x)
+            Ns = [x(r) for r in rs]
+            L1 = [r[y] for r in rs]
             p = fit_slope(Ns, L1)
             p2 = fit_slope(Ns[-2:], L1[-2:]) if len(Ns) >= 2 else None
             slopes[label] = p
-            self.w("| %s | %s | %d | %s | %s |" % (label, ", ".join(map(str, Ns)) or "-", len(Ns),
+            self.w("| %s | %s | %d | %s | %s |" % (label, ", ".join("%.4g" % n for n in Ns) or "-", len(Ns),
                                                  fmt(p, "%.2f"), fmt(p2, "%.2f")))
         self.w()
         return slopes
 
-    def conv_plot(self, test, groups, name, title):
+    def conv_plot(self, test, groups, name, title, y="L1", x=None, xlabel=None):
+        """L1 (or the error y) against N (or x(result), axis label xlabel) per group, log-log."""
         plt = self.plt
+        x = x or (lambda r: int(r["params"]["N"]))
         fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
         any_ = False
         for label, rs, style in groups:
-            rs = sorted([r for r in rs if self.ok(r) and finite(r["L1"])], key=lambda r: int(r["params"]["N"]))
+            rs = sorted([r for r in rs if self.ok(r) and finite(r[y])], key=x)
             if not rs:
                 continue
             any_ = True
-            Ns = [int(r["params"]["N"]) for r in rs]
-            L1 = [r["L1"] for r in rs]
+            Ns = [x(r) for r in rs]
+            L1 = [r[y] for r in rs]
             p = fit_slope(Ns, L1)
             ax.loglog(Ns, L1, style, label="%s%s" % (label, "" if p is None else " (p=%.2f)" % p))
         if not any_:
             plt.close(fig)
             return None
-        ax.set_xlabel("N (particles per unit-cell side)" if test == "pulse" else "N (particles across [-1, 1])")
-        ax.set_ylabel("L1")
+        ax.set_xlabel(xlabel or ("N (particles per unit-cell side)" if test == "pulse"
+                                 else "N (particles across [-1, 1])"))
+        ax.set_ylabel(y)
         ax.set_title(title)
         ax.grid(True, which="both", alpha=0.3)
         legend(ax, fontsize=8)
         return self.savefig(fig, name)
 
-    def wp_plot(self, groups, name, title):
+    def wp_plot(self, groups, name, title, y="L1", n="N"):
+        """L1 (or the error y) against the timed run's wall time, each point annotated with its
+        parameter n."""
         plt = self.plt
         fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
         any_ = False
         for label, rs, style in groups:
-            rs = sorted([r for r in rs if self.ok(r) and finite(r["L1"])], key=lambda r: int(r["params"]["N"]))
+            rs = sorted([r for r in rs if self.ok(r) and finite(r[y])], key=lambda r: int(r["params"][n]))
             if not rs:
                 continue
             any_ = True
-            ax.loglog([r["loop_time"] for r in rs], [r["L1"] for r in rs], style, label=label)
+            ax.loglog([r["loop_time"] for r in rs], [r[y] for r in rs], style, label=label)
             for r in rs:
-                ax.annotate(str(r["params"]["N"]), (r["loop_time"], r["L1"]), fontsize=6,
+                ax.annotate(str(r["params"][n]), (r["loop_time"], r[y]), fontsize=6,
                             xytext=(2, 2), textcoords="offset points")
         if not any_:
             plt.close(fig)
             return None
         ax.set_xlabel("wall time of the timed run (s)")
-        ax.set_ylabel("L1")
+        ax.set_ylabel(y)
         ax.set_title(title)
         ax.grid(True, which="both", alpha=0.3)
         legend(ax, fontsize=8)
@@ -2227,6 +2278,140 @@ class Report:
         else:
             plt.close(fig)
 
+    # Alfven wave ----------------------------------------------------------------------------------
+    def alfven(self):
+        rs = self.sel("alfven")
+        if not rs:
+            return
+        d = input_defaults("alfven")
+        self.w("## 7. Circularly polarised Alfvén wave (SPMHD)")
+        self.w()
+        self.w("`examples/alfven/in.alfven` (README there; physics.md §4.3b, after Tóth 2000): a circularly "
+               "polarised Alfvén wave, an exact nonlinear solution of ideal MHD, on a cubic lattice (periodic; "
+               "rho = 1, P = 0.1, gamma = 5/3, B_par = 1, amplitude 0.1, wavelength 1, so v_A = 1 and the period "
+               "is 1). Geometry `aligned`: the wave vector along x, nx x 6 x 6 particles (nx per wavelength); "
+               "`rotated`: wave vector (1, 2)/sqrt(5), off the lattice axes, 2 ny x ny x 6 particles with "
+               "ny = round(nx sqrt(5)/2) (1/spacing per wavelength: the `per wavelength` column). `pair_style "
+               "hypdiff/hydro ... mhd yes` with %s neighbours, courant %s, clean %s, resist_alpha %s, "
+               "resist_speed %s (the input's defaults), gradient and recon as in the table; the run stops at "
+               "the first step with time >= tend = %s (one period), where the exact solution is the initial "
+               "profile moved by v_A t_end (`t_end`, from `<tag>.info`). From the final dump, "
+               "`examples/alfven/alfven_error.py` (`analyse`): **L1_Bperp** = particle mean of |B_perp - "
+               "B_perp,exact|, and the least-squares fit of B.e1 + i B_z to a circularly polarised wave: its "
+               "amplitude over the initial one (**amp ratio**, < 1: damped) and its lag behind the exact wave "
+               "(**phase lag**, in wavelengths, > 0: slower than v_A). Energy drift: the RESULT line's relative "
+               "change of sum m (v^2/2 + u + B^2/(2 rho)); h abs(div B)/abs(B): the RESULT line's mean over "
+               "the particles at the end. Wall time: `Loop time` of the timed run."
+               % (d.get("nngb"), d.get("courant"), d.get("clean"), d.get("resist"), d.get("rspeed"),
+                  d.get("tend")))
+        self.w()
+        cols = [("particles", "particles", "%d"), ("per_wavelength", "per wavelength", "%.2f"),
+                ("steps", "steps", "%d"), ("t_end", "t_end", "%.4f"), ("loop_time", "wall (s)", "%.2f"),
+                ("us_pps", "us/(particle step)", "%.2f"), ("L1_Bperp", "L1_Bperp", "%.3e"),
+                ("amp_ratio", "amp ratio", "%.4f"), ("phase_lag", "phase lag", "%+.4f"),
+                ("dE_rel", "energy drift", "%.2e"), ("divb_mean", "h abs(div B)/abs(B)", "%.1e")]
+        geoms = [g for g in ("aligned", "rotated") if self.sel("alfven", geom=g)]
+        groups = []                                          # (label, geometry, variant, results)
+        for geom in geoms:
+            for g, rc in ALFVEN_VARIANTS + [v for v in VARIANTS if v not in ALFVEN_VARIANTS]:
+                sel = sorted(self.sel("alfven", geom=geom, gradient=g, recon=rc), key=lambda r: int(r["params"]["nx"]))
+                if sel:
+                    groups.append(("%s, %s" % (vlabel(g, rc), geom), geom, (g, rc), sel))
+        rows = [([vlabel(*v), geom, r["params"]["nx"]], r) for _, geom, v, sel in groups for r in sel]
+        self.gtable(["variant", "geometry", "nx"], rows, cols)
+        self.w("Convergence (L1_Bperp ~ n^-p, n = particles per wavelength; p by least squares in log-log over "
+               "all resolutions of a variant and geometry, and between its two largest):")
+        self.w()
+        ppw = lambda r: r["per_wavelength"]   # noqa: E731
+        slopes = self.conv_table("alfven", [(lab, sel) for lab, _, _, sel in groups], y="L1_Bperp", x=ppw,
+                                 xname="n")
+        # findings, all from the runs above
+        facts = []
+        okg = [(lab, geom, v, [r for r in sel if self.ok(r)]) for lab, geom, v, sel in groups]
+        for lab, geom, v, ok in okg:
+            if len(ok) < 2:
+                continue
+            p = slopes.get(lab)
+            order = ("about second order" if p >= 1.8 else "between first and second order" if p >= 1.2
+                     else "about first order" if p >= 0.8 else "below first order") if p is not None else "-"
+            a, b = ok[0], ok[-1]
+            facts.append("- %s: L1_Bperp %.3e at %.4g per wavelength -> %.3e at %.4g (p = %s, %s); amp ratio "
+                         "%.4f -> %.4f, phase lag %+.4f -> %+.4f wavelengths. At the finest of these the phase "
+                         "part of the error, 2 pi abs(lag) = %.2e, is %.1fx the damping part 1 - amp ratio = %.2e."
+                         % (lab, a["L1_Bperp"], a["per_wavelength"], b["L1_Bperp"], b["per_wavelength"],
+                            fmt(p, "%.2f"), order, a["amp_ratio"], b["amp_ratio"], a["phase_lag"], b["phase_lag"],
+                            2 * math.pi * abs(b["phase_lag"]),
+                            2 * math.pi * abs(b["phase_lag"]) / max(abs(1 - b["amp_ratio"]), 1e-300),
+                            1 - b["amp_ratio"]))
+        byv = {(geom, v): {int(r["params"]["nx"]): r for r in ok} for _, geom, v, ok in okg}
+        les, sph = byv.get(("aligned", ("lesph", "no")), {}), byv.get(("aligned", ("sph", "no")), {})
+        common = sorted(set(les) & set(sph))
+        if common:
+            facts.append("- Aligned, SPH against LESPH gradients at equal nx: L1_Bperp ratio SPH / LESPH %s."
+                         % ", ".join("%.2f (nx = %d)" % (sph[n]["L1_Bperp"] / les[n]["L1_Bperp"], n) for n in common))
+        rot = byv.get(("rotated", ("lesph", "no")), {})
+        both = sorted(set(les) & set(rot))
+        if both:
+            facts.append("- LESPH, rotated against aligned at equal nx: L1_Bperp ratio %s (the rotated runs have "
+                         "1/spacing = %s per wavelength, and %s times the particles, which sets their place on "
+                         "the wall-time axis)." % (
+                             ", ".join("%.3f (nx = %d)" % (rot[n]["L1_Bperp"] / les[n]["L1_Bperp"], n) for n in both),
+                             ", ".join("%.2f" % rot[n]["per_wavelength"] for n in both),
+                             ", ".join("%.2f" % (rot[n]["particles"] / les[n]["particles"]) for n in both)))
+        if sph and les:
+            best = min(sph.values(), key=lambda r: r["L1_Bperp"])
+            cheaper = sorted([r for r in les.values() if r["L1_Bperp"] <= best["L1_Bperp"]],
+                             key=lambda r: r["loop_time"])
+            if cheaper:
+                c = cheaper[0]
+                facts.append("- Work-precision (aligned): SPH's smallest L1_Bperp, %.3e (nx = %s, %.2f s), is beaten "
+                             "by LESPH at nx = %s (%.3e) in %.2f s, %.1fx less wall time." % (
+                                 best["L1_Bperp"], best["params"]["nx"], best["loop_time"], c["params"]["nx"],
+                                 c["L1_Bperp"], c["loop_time"], best["loop_time"] / max(c["loop_time"], 1e-300)))
+            else:
+                facts.append("- Work-precision (aligned): no LESPH run reaches SPH's smallest L1_Bperp (%.3e, nx = %s)."
+                             % (best["L1_Bperp"], best["params"]["nx"]))
+        good = [r for r in rs if self.ok(r)]
+        # one sentence of what the section shows, from the same numbers
+        short = []
+        if slopes.get("LESPH, aligned") is not None:
+            short.append("with LESPH gradients the aligned wave's L1_Bperp falls as n^-%.2f" % slopes["LESPH, aligned"])
+        if both:
+            dev = max(abs(rot[n]["L1_Bperp"] / les[n]["L1_Bperp"] - 1) for n in both)
+            short.append("the wave off the lattice axes has the same error to within %.1f %%" % (100 * dev))
+        if slopes.get("SPH, aligned") is not None and common:
+            n = common[-1]
+            short.append("with plain SPH gradients it falls only as n^-%.2f, so at nx = %d SPH's error is %.1fx "
+                         "LESPH's" % (slopes["SPH, aligned"], n, sph[n]["L1_Bperp"] / les[n]["L1_Bperp"]))
+        if good:
+            ph = sum(1 for r in good if 2 * math.pi * abs(r["phase_lag"]) > abs(1 - r["amp_ratio"]))
+            short.append("the error is mostly a phase error (2 pi abs(phase lag) > 1 - amp ratio) in %s %d "
+                         "run(s)%s" % ("all" if ph == len(good) else "%d of the" % ph, len(good),
+                                     ", the wave lagging behind v_A" if all(r["phase_lag"] > 0 for r in good) else ""))
+        if short:
+            facts.insert(0, "- In short: " + "; ".join(short) + ".")
+        if good:
+            facts.append("- Largest abs(energy drift) %.2e, largest mean h abs(div B)/abs(B) %.1e over %d run(s)." % (
+                max(abs(r["dE_rel"]) for r in good), max(r.get("divb_mean", float("nan")) for r in good), len(good)))
+        if facts:
+            self.w("Observations (computed from the tables):")
+            self.w()
+            self.md.extend(facts)
+            self.w()
+        styles = {("aligned", ("lesph", "no")): "s-", ("aligned", ("sph", "no")): "o--",
+                  ("rotated", ("lesph", "no")): "^-", ("rotated", ("sph", "no")): "v--"}
+        cg = [(lab, sel, styles.get((geom, v), "x:")) for lab, geom, v, sel in groups]
+        f = self.conv_plot("alfven", cg, "alfven_convergence.png", "Alfvén wave: L1 of B_perp vs resolution",
+                           y="L1_Bperp", x=ppw, xlabel="particles per wavelength")
+        if f:
+            self.w("![alfven convergence](%s)" % f)
+            self.w()
+        f = self.wp_plot(cg, "alfven_work_precision.png", "Alfvén wave: L1 of B_perp vs wall time (labels: nx)",
+                         y="L1_Bperp", n="nx")
+        if f:
+            self.w("![alfven work-precision](%s)" % f)
+            self.w()
+
     def failures(self):
         bad = [r for r in self.R if r.get("status") != "ok"]
         if bad:
@@ -2261,7 +2446,10 @@ def write_raw(results, outdir):
              # hydro: Sod, Sedov, hydrostatic atmosphere
              "time", "t_end", "L1_rho", "L1_v", "L1_P", "momentum_x", "momentum", "R_sim", "r_peak",
              "err_peak", "r_half", "err_half", "rho_peak", "growths", "cutoff_factor", "max_h_over_h0",
-             "fluid", "mach_max", "Ekin", "ie_change", "dumax", "dTband", "lmp_id", "start"]
+             "fluid", "mach_max", "Ekin", "ie_change", "dumax", "dTband",
+             # MHD: Alfven wave
+             "per_wavelength", "L1_Bperp", "L1_B1", "L1_Bz", "amp_ratio", "phase_lag", "L1_Bpar",
+             "L1_vperp", "divb_mean", "divb_max", "lmp_id", "start"]
     with open(os.path.join(outdir, "results.csv"), "w", newline="") as f:
         wr = csv.writer(f)
         wr.writerow(["test", "tag", "status", "scan"] + pkeys + rkeys + ["us_per_particle_step", "why"])
@@ -2280,7 +2468,8 @@ def main():
     ap.add_argument("--mode", choices=["quick", "full", "smoke", "issue"], default="quick")
     ap.add_argument("--smoke", action="store_true", help="same as --mode smoke")
     ap.add_argument("--only", default=",".join(TESTS),
-                    help="comma list of %s; 'hydro' = sod,sedov,hydrostatic, 'diffusion' = slab,ring,pulse"
+                    help="comma list of %s; 'hydro' = sod,sedov,hydrostatic, 'diffusion' = slab,ring,pulse, "
+                         "'mhd' = alfven"
                     % ",".join(TESTS))
     ap.add_argument("--jobs", type=int, default=2, help="concurrent LAMMPS processes (default 2)")
     ap.add_argument("--lmp", default=os.path.join(REPO, "build", "lmp"))
@@ -2371,7 +2560,7 @@ def main():
     write_raw(results, args.out)
     rep = Report(results, S, args, args.out)
     body_start = len(rep.md)
-    for section in (rep.slab, rep.ring, rep.pulse, rep.sod, rep.sedov, rep.hydrostatic):
+    for section in (rep.slab, rep.ring, rep.pulse, rep.sod, rep.sedov, rep.hydrostatic, rep.alfven):
         try:
             section()
         except Exception as e:      # an analysis/plot bug must not lose the raw results or the rest
