@@ -12,7 +12,7 @@ foreach(t kernel density geometry exact limiter diffusion hydro mhd)
   add_test(NAME unit_${t} COMMAND test_${t})
 endforeach()
 
-foreach(t foundation diffusion hydro mhd)
+foreach(t foundation diffusion hydro mhd robustness)
   add_executable(test_lammps_${t} test_lammps_${t}.cpp lmp_main.cpp)
   target_link_libraries(test_lammps_${t} PRIVATE lammps GTest::gtest MPI::MPI_CXX)
   target_compile_definitions(test_lammps_${t} PRIVATE SPH_HYPDIFF_TEST_DATA="${TEST_DATA}")
@@ -27,6 +27,12 @@ add_test(NAME install_sh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install_s
 
 # the diffusion, hydro (Sod) and MHD (Alfven, field loop, Orszag-Tang) examples at small N:
 # thresholds, convergence, leak, conservation (~3 min)
+# the MHD checks import numpy (the examples' analysis scripts): Debian's python3, which
+# tools/bootstrap.sh gives python3-numpy, rather than another python3 first on PATH
+find_program(SPH_HYPDIFF_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SPH_HYPDIFF_PYTHON)
+  set(SPH_HYPDIFF_PYTHON ${Python3_EXECUTABLE})
+endif()
 add_test(NAME examples_diffusion
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_examples.py $<TARGET_FILE:lmp>
+         COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_examples.py $<TARGET_FILE:lmp>
                  ${CMAKE_SOURCE_DIR}/examples)

@@ -9,6 +9,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cctype>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -162,6 +167,48 @@ TEST(MHD, UserDefinedFieldIsReused)
           "pair_coeff * *"});
   EXPECT_EQ(l.lmp->modify->get_fix_by_id("fl_B"), nullptr);
   EXPECT_NE(l.lmp->modify->get_fix_by_id("fl_KDK_B"), nullptr);
+}
+
+TEST(MHD, FieldReadFromADataFile)
+{
+  // a data file that carries B in a section of the user's fix property/atom (as a set-up script
+  // would write it): read_data ... fix mag NULL mag, then the evolved field is that one
+  const std::string file = std::string(::testing::TempDir()) + "mhd_field.data";
+  {
+    std::ifstream in(GLASS);
+    std::ofstream out(file);
+    std::string line, section;
+    std::vector<std::pair<long, double>> bx;
+    while (std::getline(in, line)) {
+      out << line << "\n";
+      if (line.rfind("Atoms", 0) == 0) section = "atoms";
+      else if (!line.empty() && std::isalpha(static_cast<unsigned char>(line[0]))) section.clear();
+      else if (section == "atoms" && !line.empty()) {
+        std::istringstream is(line);
+        long id, type;
+        double x;
+        is >> id >> type >> x;
+        bx.emplace_back(id, x);
+      }
+    }
+    out << "\nmag\n\n" << std::setprecision(17);
+    for (const auto &p : bx) out << p.first << " " << 0.5 << " " << 0.1 * p.second << " 0\n";
+  }
+  Lmp l;
+  l.cmds({"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
+          "fix mag all property/atom d2_B 3 ghost yes", "read_data " + file + " fix mag NULL mag",
+          "fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro neighbors 64 mhd yes",
+          "pair_coeff * *", "set group all d_u 1.0", "variable dby atom abs(d2_B[2]-0.1*x)",
+          "compute err all reduce max v_dby", "variable dbx atom abs(d2_B[1]-0.5)",
+          "compute errx all reduce max v_dbx", "thermo_style custom step c_err c_errx", "run 0 post no"});
+  EXPECT_LT(l.eval("c_err"), 1e-12);
+  EXPECT_LT(l.eval("c_errx"), 1e-15);
+  // the fluid evolves the user's field: no internal B fix, a short run changes it
+  EXPECT_EQ(l.lmp->modify->get_fix_by_id("fl_B"), nullptr);
+  l.cmds({"velocity all set 0.1 0 0 sum yes", "variable vy atom 0.2*sin(2*PI*x/10)", "velocity all set NULL v_vy NULL",
+          "run 5 post no"});
+  EXPECT_GT(l.eval("c_err"), 1e-8);
+  std::remove(file.c_str());
 }
 
 TEST(MHD, DiffusionAlignsWithTheEvolvedField)

@@ -9,6 +9,7 @@
 #include "error.h"
 #include "fix_hypdiff_fluid.h"
 #include "force.h"
+#include "group.h"
 #include "hypdiff_limiter.h"
 #include "hypdiff_lmp_util.h"
 #include "input.h"
@@ -76,6 +77,15 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
     if (strcmp(kw, "field") == 0) {
       need(iarg, 2, kw);
       field_name = utils::strmatch(arg[iarg + 1], "^d_") ? arg[iarg + 1] + 2 : arg[iarg + 1];
+      // the engine's own fields (recomputed from the positions every step) and the fluid's KDK
+      // copies of u cannot be diffused
+      for (const char *own : {"rho", "h", "upred", "ulast"})
+        if (field_name == own)
+          error->all(FLERR, "fix hypdiff/diffusion field {}: d_{} is {}, not a diffusible field (diffuse "
+                     "u or a field of your own: fix property/atom d_NAME ghost yes)", arg[iarg + 1], own,
+                     field_name == "rho" ? "the density computed by pair hypdiff"
+                     : field_name == "h" ? "the smoothing length computed by pair hypdiff"
+                                         : "a copy of u kept by fix hypdiff/fluid's integrator");
       iarg += 2;
     } else if (strcmp(kw, "kappa_par") == 0) {
       need(iarg, 2, kw);
@@ -285,6 +295,8 @@ void FixHypDiffDiffusion::init()
   if (fluids.empty()) error->all(FLERR, "fix hypdiff/diffusion requires fix hypdiff/fluid");
   fluid = dynamic_cast<FixHypDiffFluid *>(fluids[0]);
   pair = HypDiffUtil::find_engine(lmp, "fix hypdiff/diffusion");
+  if (group->count(igroup) == 0)
+    error->all(FLERR, "fix hypdiff/diffusion {}: group {} has no atoms", id, group->names[igroup]);
   lesph = pair->gradient == PairHypDiff::Gradient::LESPH;
   // the sound speed of Eq. 12 is the gas's: take the gamma of the style that defines the gas
   // (pair hypdiff/hydro) unless given
@@ -295,6 +307,17 @@ void FixHypDiffDiffusion::init()
   if (reconstructs() && recon_lesph) pair->correction_requested = true;
 
   int flag, cols;
+  // the flux's fix property/atom may have been deleted (unfix) since the last run
+  const std::string fluxname = "flux_" + field_name;
+  index_flux = atom->find_custom(fluxname.c_str(), flag, cols);
+  if (index_flux < 0 || flag != 1 || cols != 3) {
+    if (!modify->get_fix_by_id(id_flux))
+      error->all(FLERR, "fix hypdiff/diffusion {}: its internal fix property/atom {} (holding d2_{}) "
+                 "was deleted (unfix); the flux is lost: unfix {} and define the channel again", id,
+                 id_flux, fluxname, id);
+    error->all(FLERR, "fix hypdiff/diffusion {}: d2_{} is missing or is not a per-atom double array "
+               "with 3 columns", id, fluxname);
+  }
   index_field = atom->find_custom(field_name.c_str(), flag, cols);
   if (index_field < 0 || flag != 1 || cols != 0)
     error->all(FLERR, "fix hypdiff/diffusion field: d_{} is not a per-atom double vector (define it "
@@ -656,6 +679,9 @@ void FixHypDiffDiffusion::setup(int)
     any_reset |= dynamic_cast<FixHypDiffDiffusion *>(f)->dtreset;
   if (any_reset) end_of_step();
   if (fluid->auto_timestep()) fluid->refresh_timestep();    // the fluid's step includes ours
+  if (!(update->dt > 0.0) || !std::isfinite(update->dt))
+    error->all(FLERR, "fix hypdiff/diffusion {}: the timestep must be finite and > 0, is {} (a negative "
+               "step runs the diffusion backwards)", id, update->dt);
   const double dtl = dt_limit();
   if (!any_reset && !fluid->auto_timestep() && comm->me == 0 && update->dt > dtl * (1.0 + 1e-12))
     error->warning(FLERR, "fix hypdiff/diffusion {}: timestep {} exceeds the stability limit {} "
@@ -758,7 +784,9 @@ double FixHypDiffDiffusion::compute_scalar()
 double FixHypDiffDiffusion::compute_vector(int n)
 {
   // before the first run (no init, no arrays): nothing to report yet
-  if (index_field < 0 || nmax == 0) return n == 7 ? static_cast<double>(steps_done) : 0.0;
+  // (or the field's fix property/atom deleted since: its slot is empty)
+  if (index_field < 0 || nmax == 0 || !atom->dvector[index_field])
+    return n == 7 ? static_cast<double>(steps_done) : 0.0;
   const double *u = field();
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;

@@ -11,6 +11,7 @@
 #include "hypdiff_lmp_util.h"
 #include "hypdiff_physics.h"
 #include "force.h"
+#include "group.h"
 #include "modify.h"
 #include "output.h"
 #include "pair_hypdiff.h"
@@ -191,7 +192,7 @@ int FixHypDiffFluid::declare_field(const std::string &name, int ncomp)
     }
   }
   fields.push_back(fld);
-  resolve_field_indices();
+  resolve_state();
   return static_cast<int>(fields.size()) - 1;
 }
 
@@ -202,26 +203,45 @@ int FixHypDiffFluid::field_index(const std::string &name) const
   return -1;
 }
 
-// the custom indices of every declared field; an internal fix deleted by the user is an error
-// (not a crash) at the next init
-void FixHypDiffFluid::resolve_field_indices()
+// the custom indices of the state, the KDK copies and every declared field; an internal fix
+// deleted by the user (unfix) is an error naming it at the next init, not a stale index
+void FixHypDiffFluid::resolve_state()
 {
-  // fields[0] is u: d_u in <ID>_STATE, its copies d_upred, d_ulast in <ID>_KDK (post_constructor)
+  // owner: the ID of the fix property/atom that should hold the property ("" if unknown)
+  auto find = [&](const std::string &nm, int ncomp, const std::string &owner) {
+    int flag, cols;
+    const int k = atom->find_custom(nm.c_str(), flag, cols);
+    if (k >= 0 && flag == 1 && cols == (ncomp == 1 ? 0 : ncomp)) return k;
+    const std::string prop = (ncomp == 1 ? "d_" : "d2_") + nm;
+    if (!owner.empty() && !modify->get_fix_by_id(owner))
+      error->all(FLERR, "fix hypdiff/fluid {}: its internal fix property/atom {} (holding {}) was "
+                 "deleted (unfix); the fluid's per-atom state is lost: unfix {} and define the fluid "
+                 "again", id, owner, prop, id);
+    error->all(FLERR, "fix hypdiff/fluid {}: per-atom property {} is missing or is not a per-atom double "
+               "{} (was the fix property/atom that held it deleted?)", id, prop,
+               ncomp == 1 ? "vector" : fmt::format("array with {} columns", ncomp));
+    return -1;
+  };
+  const std::string kdk = id_kdk ? id_kdk : "";
+  index_u = find("u", 1, id_state);
+  index_rho = find("rho", 1, id_state);
+  index_h = find("h", 1, id_state);
+  if (integrate) {
+    index_upred = find("upred", 1, kdk);
+    index_vpred = find("vpred", 3, kdk);
+    index_ulast = find("ulast", 1, kdk);
+    index_vlast = find("vlast", 3, kdk);
+  }
+  // fields[0] is u: d_u in <ID>_STATE, its copies d_upred, d_ulast in <ID>_KDK
+  fields[0].index = index_u, fields[0].index_pred = index_upred, fields[0].index_last = index_ulast;
   for (size_t k = 1; k < fields.size(); ++k) {
     auto &fld = fields[k];
-    int flag, cols;
-    const int want_cols = fld.ncomp == 1 ? 0 : fld.ncomp;
-    auto find = [&](const std::string &nm, bool needed) {
-      const int k = atom->find_custom(nm.c_str(), flag, cols);
-      if (needed && (k < 0 || flag != 1 || cols != want_cols))
-        error->all(FLERR, "fix hypdiff/fluid {}: per-atom field {}{} is missing (was an internal fix "
-                   "property/atom of the fluid deleted?)", id, fld.ncomp == 1 ? "d_" : "d2_", nm);
-      return k;
-    };
-    fld.index = find(fld.name, true);
+    fld.index = find(fld.name, fld.ncomp, fld.fix_value);
     if (integrate) {
-      fld.index_pred = find(fld.name + "pred", true);
-      fld.index_last = find(fld.name + "last", true);
+      // the copies' fix has this ID whether it is ours or a restart's re-issued one
+      const std::string owner = fmt::format("{}_KDK_{}", id, fld.name);
+      fld.index_pred = find(fld.name + "pred", fld.ncomp, owner);
+      fld.index_last = find(fld.name + "last", fld.ncomp, owner);
     }
   }
 }
@@ -241,7 +261,8 @@ double *FixHypDiffFluid::field_last(int k) const { return flat(fields[k].index_l
 void FixHypDiffFluid::collect_physics()
 {
   physics.clear();
-  if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(force->pair)) physics.push_back(p);
+  // the engine is the pair style or one sub-style of pair_style hybrid/overlay
+  if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(HypDiffUtil::engine(lmp))) physics.push_back(p);
   for (auto *fx : modify->get_fix_list())
     if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(fx)) physics.push_back(p);
 }
@@ -259,7 +280,7 @@ void FixHypDiffFluid::gather_rates()
 
 double FixHypDiffFluid::gas_gamma() const
 {
-  if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(force->pair)) return p->gas_gamma();
+  if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(HypDiffUtil::engine(lmp))) return p->gas_gamma();
   return 0.0;
 }
 
@@ -275,11 +296,15 @@ void FixHypDiffFluid::init()
 {
   if (domain->dimension != 3)
     error->all(FLERR, "fix hypdiff/fluid requires dimension 3 (2d kernels are not implemented)");
+  // an empty group has no fluid (its statistics would be inf/-inf)
+  if (group->count(igroup) == 0)
+    error->all(FLERR, "fix hypdiff/fluid {}: group {} has no atoms", id, group->names[igroup]);
   check_masses();
   if (integrate && utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix hypdiff/fluid integrate yes does not support run_style respa");
-  fields[0].index = index_u, fields[0].index_pred = index_upred, fields[0].index_last = index_ulast;
-  resolve_field_indices();
+  resolve_state();
+  // the engine's init_one calls (after its init_style) tell which type pairs reach it
+  if (auto *pair = HypDiffUtil::engine(lmp)) pair->check_type_coverage();
   collect_physics();
   if (integrate) {
     // The force pass uses the predicted v and fields of the step. At the start of a run they are
@@ -310,6 +335,11 @@ void FixHypDiffFluid::setup(int)
 {
   check_masses();
   if (integrate && dt_auto) reset_timestep(step_limit());
+  // a negative step runs the scheme backwards (unstable with viscosity), a zero one stands still;
+  // dt auto replaces the timestep unless no limit exists (no forces, no physics)
+  if (integrate && (!(update->dt > 0.0) || !std::isfinite(update->dt)))
+    error->all(FLERR, "fix hypdiff/fluid {}: the timestep must be finite and > 0, is {}{}", id, update->dt,
+               dt_auto ? " (dt auto found no step limit to replace it)" : " (dt fixed: set it with the timestep command)");
 }
 
 /* ----------------------------------------------------------------------
@@ -325,9 +355,11 @@ void FixHypDiffFluid::initial_integrate(int)
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   const double dt = update->dt, dth = 0.5 * dt;
+  // a = ftm2v f / m (force, mass, velocity units of the unit style)
+  const double dthf = dth * force->ftm2v;
   for (int i = 0; i < nlocal; ++i) {
     if (mask[i] & groupbit) {
-      const double dtfm = dth / (atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]);
+      const double dtfm = dthf / (atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]);
       for (int d = 0; d < 3; ++d) {
         v[i][d] += dtfm * f[i][d];
         x[i][d] += dt * v[i][d];
@@ -357,10 +389,11 @@ void FixHypDiffFluid::final_integrate()
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   const double dth = 0.5 * update->dt;
+  const double dthf = dth * force->ftm2v;
   double **vl = atom->darray[index_vlast];
   for (int i = 0; i < nlocal; ++i) {
     if (mask[i] & groupbit) {
-      const double dtfm = dth / (atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]);
+      const double dtfm = dthf / (atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]]);
       for (int d = 0; d < 3; ++d) v[i][d] += dtfm * f[i][d];
     }
     for (int d = 0; d < 3; ++d) vl[i][d] = v[i][d];
@@ -381,7 +414,7 @@ void FixHypDiffFluid::final_integrate()
 void FixHypDiffFluid::end_of_step()
 {
   // a cutoff near its limit: reneighbour at the next step and grow it first (pre_exchange)
-  auto *pair = dynamic_cast<PairHypDiff *>(force->pair);
+  auto *pair = HypDiffUtil::engine(lmp);
   if (pair && pair->grow_pending) next_reneighbor = update->ntimestep + 1;
   if (!integrate) return;
   if (dt_auto) {
@@ -398,7 +431,7 @@ void FixHypDiffFluid::end_of_step()
 void FixHypDiffFluid::pre_exchange()
 {
   if (next_reneighbor != update->ntimestep) return;
-  auto *pair = dynamic_cast<PairHypDiff *>(force->pair);
+  auto *pair = HypDiffUtil::engine(lmp);
   if (!pair || !pair->grow_pending) return;
   if (!pair->grow_cutoff() && !warned_grow) {
     if (comm->me == 0)
@@ -423,16 +456,25 @@ double FixHypDiffFluid::step_limit()
   double **f = atom->f;
   const double *hh = h();
   const int *mask = atom->mask;
+  tagint bad = 0;
+  double badf = 0.0;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     const double fn = std::sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]);
+    if (!std::isfinite(fn) && !bad) bad = atom->tag[i], badf = fn;
     const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
-    if (fn > 0.0) dt = std::min(dt, courant_force * std::sqrt(hh[i] * m / fn));
+    if (fn > 0.0) dt = std::min(dt, courant_force * std::sqrt(hh[i] * m / (force->ftm2v * fn)));
   }
-  double all;
-  MPI_Allreduce(&dt, &all, 1, MPI_DOUBLE, MPI_MIN, world);
-  dt_last = all;
-  return all;
+  // a non-finite force gives a zero limit, which reset_timestep ignores: the run would go on with
+  // the old step into lost atoms. One reduction for both: the limit and the first bad atom id.
+  double loc[2] = {dt, bad ? static_cast<double>(bad) : std::numeric_limits<double>::infinity()}, all[2];
+  MPI_Allreduce(loc, all, 2, MPI_DOUBLE, MPI_MIN, world);
+  if (std::isfinite(all[1]))
+    HypDiffUtil::error_if_bad_atom(lmp, bad, badf, fmt::format("fix hypdiff/fluid {}", id),
+                                   "has a non-finite force (from a pair style or fix with an overflowing "
+                                   "parameter): |f| =");
+  dt_last = all[0];
+  return all[0];
 }
 
 void FixHypDiffFluid::reset_timestep(double dt)
@@ -447,7 +489,7 @@ double FixHypDiffFluid::compute_scalar()
 
 double FixHypDiffFluid::compute_vector(int k)
 {
-  auto *pair = dynamic_cast<PairHypDiff *>(force->pair);
+  auto *pair = HypDiffUtil::engine(lmp);
   if (k == 0) return dt_last;
   if (k == 1) return pair ? pair->cutoff() : 0.0;
   return pair ? pair->cutoff_growths : 0;

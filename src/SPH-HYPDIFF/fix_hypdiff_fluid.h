@@ -78,6 +78,11 @@ class FixHypDiffFluid : public Fix {
   int field_ncomp(int k) const { return fields[k].ncomp; }
   // the adiabatic index of the gas (from the physics style that defines it), 0 if none
   double gas_gamma() const;
+  // Re-resolves the custom indices of d_u d_rho d_h, of the KDK copies and of every declared
+  // field. A user may have deleted an internal fix property/atom (unfix) since they were found:
+  // that is an error naming the deleted fix, never a stale index. The fluid's init and the
+  // engine's init_style (which runs first) call it; so do the computes before reading the state.
+  void resolve_state();
 
  private:
   bool integrate = false;
@@ -102,7 +107,6 @@ class FixHypDiffFluid : public Fix {
   void collect_physics();
   void gather_rates();
   double *flat(int index, int ncomp) const;
-  void resolve_field_indices();
   char *id_state = nullptr;    // ID of the internal fix property/atom
   bool owns_state = false;     // false when the user defined it (before read_data)
   void check_masses();

@@ -5,6 +5,7 @@
 #include "hypdiff_lmp_util.h"
 
 #include "fix.h"
+#include "fix_hypdiff_fluid.h"
 #include "force.h"
 #include "modify.h"
 #include "output.h"
@@ -16,9 +17,18 @@
 namespace LAMMPS_NS {
 namespace HypDiffUtil {
 
+  PairHypDiff *engine(LAMMPS *lmp)
+  {
+    // pair_match: the pair style itself, or the one sub-style of a hybrid style that matches
+    return dynamic_cast<PairHypDiff *>(lmp->force->pair_match("^hypdiff", 0));
+  }
+
   PairHypDiff *find_engine(LAMMPS *lmp, const std::string &who)
   {
-    auto *pair = dynamic_cast<PairHypDiff *>(lmp->force->pair);
+    auto *pair = engine(lmp);
+    if (!pair && lmp->force->pair_match("^hypdiff", 0, 2))
+      lmp->error->all(FLERR, "{}: pair_style {} holds more than one hypdiff sub-style (at most one "
+                      "SPH engine per scene)", who, lmp->force->pair_style);
     if (!pair)
       lmp->error->all(FLERR, "{} requires pair_style hypdiff (or hypdiff/glass, hypdiff/hydro)", who);
     return pair;
@@ -30,6 +40,12 @@ namespace HypDiffUtil {
       lmp->error->all(FLERR, "{} was invoked on step {}, but pair hypdiff last ran on step {}; "
                       "invoke it on steps where forces are computed (e.g. in thermo or dump output)",
                       who, lmp->update->ntimestep, pair->last_compute_step);
+    // between runs the fluid or one of its internal fixes may have been deleted (unfix)
+    auto fluids = lmp->modify->get_fix_by_style("^hypdiff/fluid$");
+    if (fluids.empty() || fluids[0] != static_cast<Fix *>(pair->fluid))
+      lmp->error->all(FLERR, "{}: the fix hypdiff/fluid pair hypdiff last ran with was deleted; run "
+                      "again first", who);
+    pair->fluid->resolve_state();
   }
 
   void reset_timestep(LAMMPS *lmp, double dt)

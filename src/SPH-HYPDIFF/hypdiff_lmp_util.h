@@ -32,7 +32,10 @@ namespace HypDiffUtil {
     lmp->error->all(FLERR, "{}: atom {} {} {}", what, first, detail, vall);
   }
 
-  // The active pair hypdiff engine (pair_style hypdiff or a derived style); error if none.
+  // The active pair hypdiff engine (pair_style hypdiff or a derived style), also as the one
+  // hypdiff sub-style of pair_style hybrid or hybrid/overlay; nullptr if none.
+  PairHypDiff *engine(LAMMPS *lmp);
+  // The same; error if none (or if a hybrid pair style holds more than one hypdiff sub-style).
   PairHypDiff *find_engine(LAMMPS *lmp, const std::string &who);
   // Set the global timestep to dt (finite, > 0, changed) the way fix dt/reset does.
   void reset_timestep(LAMMPS *lmp, double dt);

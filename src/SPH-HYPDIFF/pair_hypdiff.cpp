@@ -5,6 +5,7 @@
 #include "pair_hypdiff.h"
 
 #include "atom.h"
+#include "atom_vec.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -93,6 +94,14 @@ void PairHypDiff::finish_settings()
   if (!(f_self > 0.0))
     error->all(FLERR, "pair_style {}: the {} self-contribution factor is {} at {} neighbours; use "
                "more neighbours or selfcorr no", force->pair_style, kernel.name(), f_self, nngb_target);
+  // hdef smooth: N_eff(h) >= (4 pi/3) f_self W(0) (the particle itself) for every h, so a target
+  // at or below it has no solution (the h solve would shrink h to 0 and not converge)
+  const double n_self = FOUR_PI_3 * f_self * kernel.shape(0.0);
+  if (hdef == HDef::SMOOTH && !(nngb_target > n_self * (1.0 + htol)))
+    error->all(FLERR, "pair_style {} neighbors {}: below the minimum of the {} kernel, whose "
+               "self-contribution alone gives a neighbour number of {:.4g} (selfcorr {}); use "
+               "neighbors >= {} (or hdef count)", force->pair_style, nngb_target, kernel.name(), n_self,
+               self_correction ? "yes" : "no", static_cast<int>(std::floor(n_self * (1.0 + htol))) + 1);
 }
 
 void PairHypDiff::parse_keyword(int narg, char **arg, int &iarg)
@@ -218,9 +227,26 @@ void PairHypDiff::init_style()
   if (fixes.empty())
     error->all(FLERR, "pair_style {} requires fix hypdiff/fluid to be defined first", force->pair_style);
   fluid = dynamic_cast<FixHypDiffFluid *>(fixes[0]);
+  // the state may have lost an internal fix property/atom (unfix) since the last run: this runs
+  // before the fluid's own init and reads h
+  fluid->resolve_state();
   if (domain->dimension != 3) error->all(FLERR, "pair_style {} requires dimension 3", force->pair_style);
   if (force->newton_pair == 0)
     error->all(FLERR, "pair_style {} requires newton pair on", force->pair_style);
+  // one engine per scene (a hybrid style could hold two): the fluid and the other styles find
+  // it by HypDiffUtil::engine()
+  if (HypDiffUtil::engine(lmp) != this)
+    error->all(FLERR, "pair_style {}: at most one hypdiff style (hypdiff, hypdiff/glass, hypdiff/hydro) "
+               "per scene", force->pair_style);
+  if (update->whichflag == 2)
+    error->all(FLERR, "pair_style {}: minimize is not supported (the SPH forces derive from no "
+               "potential energy the minimizer could lower; relax a glass with pair_style "
+               "hypdiff/glass and fix nve/limit or fix viscous in a run)", force->pair_style);
+  type_pair_used.assign(static_cast<size_t>(atom->ntypes + 1) * (atom->ntypes + 1), 0);
+  // per-atom masses reach ghosts with the atom style's border fields (sphere, ellipsoid, ...);
+  // those of a fix property/atom only with its 'ghost yes': then the engine sends them itself
+  const auto &border = atom->avec->fields_border;
+  comm_rmass = atom->rmass_flag && std::find(border.begin(), border.end(), "rmass") == border.end();
   add_neighbor_requests();
   // cutoff auto also covers the supports of a continued run (h of every atom known)
   double local = 0.0;
@@ -245,8 +271,10 @@ void PairHypDiff::add_neighbor_requests()
    continued run). Re-evaluated at every init (each run); grown during a run (grow_cutoff()).
 ------------------------------------------------------------------------- */
 
-double PairHypDiff::init_one(int, int)
+double PairHypDiff::init_one(int i, int j)
 {
+  const size_t n = atom->ntypes + 1;
+  if (type_pair_used.size() == n * n) type_pair_used[i * n + j] = type_pair_used[j * n + i] = 1;
   if (cut_auto) {
     const double volume = domain->xprd * domain->yprd * domain->zprd;
     if (atom->natoms <= 0 || volume <= 0.0)
@@ -255,6 +283,19 @@ double PairHypDiff::init_one(int, int)
     cut_global = cut_auto_factor * std::max(std::cbrt(nngb_target / (FOUR_PI_3 * n)), support_max);
   }
   return cut_global;
+}
+
+void PairHypDiff::check_type_coverage() const
+{
+  const int n = atom->ntypes;
+  for (int i = 1; i <= n; ++i)
+    for (int j = i; j <= n; ++j)
+      if (type_pair_used.size() == static_cast<size_t>(n + 1) * (n + 1) &&
+          !type_pair_used[static_cast<size_t>(i) * (n + 1) + j])
+        error->all(FLERR, "pair_style {}: the hypdiff sub-style must act on every pair of atom types "
+                   "(the SPH sums need every neighbour), but types {} {} are assigned to another "
+                   "sub-style or to none; add other pair styles on the same atoms with pair_style "
+                   "hybrid/overlay and pair_coeff * * <hypdiff style>", force->pair_style, i, j);
 }
 
 /* ----------------------------------------------------------------------
@@ -273,6 +314,8 @@ double PairHypDiff::grown_cutoff() const { return growth_factor(cut_auto_factor)
 
 bool PairHypDiff::grow_cutoff()
 {
+  // a sub-style of pair_style hybrid: the neighbour machinery takes its cutoffs from the hybrid
+  if (force->pair != this) return false;
   for (int k = 0; k < neighbor->nlist; ++k)
     if (neighbor->lists[k]->requestor != this) return false;
   const double old_cut = cut_global;
@@ -340,6 +383,10 @@ void PairHypDiff::compute(int eflag, int vflag)
       last_compute_step >= 0 && nmax >= atom->nmax;
   if (!geometry_current) {
     grow_arrays();
+    if (comm_rmass) {
+      comm_stage = COMM_RMASS;
+      comm->forward_comm(this, 1);
+    }
     density_pass();
     comm_stage = COMM_DENSITY;
     comm->forward_comm(this, 2);
@@ -368,6 +415,7 @@ void PairHypDiff::density_pass()
   const double h_max = 0.5 * cut_global;
 
   tagint bad_cut = 0, bad_conv = 0, bad_rho = 0;
+  tagint same_a = 0, same_b = 0;    // two atoms at one position (the kernel gradients are 0/0)
   support_j.clear();
   support_r.clear();
   double need_h = 0.0, bad_rho_val = 0.0, bad_conv_val = 0.0;
@@ -379,7 +427,7 @@ void PairHypDiff::density_pass()
     rbuf.resize(jnum + 1);
     mbuf.resize(jnum + 1);
     jbuf.resize(jnum + 1);
-    int n = 0;
+    int n = 0, nzero = 0;
     // branch-free compaction (whether a candidate is inside is unpredictable: a branch there
     // mispredicts for a good part of the list), then the square roots in one loop
     auto gather = [&](double rsq_max) {
@@ -392,6 +440,7 @@ void PairHypDiff::density_pass()
         rbuf[n] = rsq;
         jbuf[n] = j;
         n += rsq < rsq_max;
+        nzero += rsq == 0.0;
       }
       for (int k = 0; k < n; ++k) rbuf[k] = std::sqrt(rbuf[k]);
       for (int k = 0; k < n; ++k) mbuf[k] = mass_of(jbuf[k]);
@@ -421,6 +470,15 @@ void PairHypDiff::density_pass()
       gather(cutsq_all);
       hr = solve(h_max);
       hr.iterations += window_iterations;    // compute hypdiff/atom hiter counts both
+    }
+    if (nzero && !same_a) {
+      for (int jj = 0; jj < jnum; ++jj) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (x[i][0] == x[j][0] && x[i][1] == x[j][1] && x[i][2] == x[j][2]) {
+          same_a = std::min(tag[i], tag[j]), same_b = std::max(tag[i], tag[j]);
+          break;
+        }
+      }
     }
     if (hr.status == HStatus::NEED_LARGER_CUTOFF) {
       if (!bad_cut) bad_cut = tag[i], need_h = hr.h_needed;
@@ -461,6 +519,18 @@ void PairHypDiff::density_pass()
     MPI_Allreduce(&local, &support_max, 1, MPI_DOUBLE, MPI_MAX, world);
     const double trigger = 1.0 + 0.5 * (growth_factor(cut_auto_factor) - 1.0);
     grow_pending = support_max * trigger > cut_global;
+  }
+  {
+    // coincident atoms: the pair with the smallest id, the same on every rank
+    tagint mine = same_a ? same_a : MAXTAGINT, first;
+    MPI_Allreduce(&mine, &first, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+    if (first != MAXTAGINT) {
+      tagint other = (mine == first) ? same_b : 0, second;
+      MPI_Allreduce(&other, &second, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+      error->all(FLERR, "pair {}: atoms {} and {} are at the same position (coincident particles: "
+                 "their kernel gradients are 0/0); remove or displace one of them", force->pair_style,
+                 first, second);
+    }
   }
   HypDiffUtil::error_if_bad_atom(lmp, bad_rho, bad_rho_val, "pair hypdiff",
                                  "has a non-finite position, h or density: rho =");
@@ -637,7 +707,9 @@ void PairHypDiff::velocity_derivatives(double **v, int groupbit, bool corrected,
 int PairHypDiff::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
   int m = 0;
-  if (comm_stage == COMM_DENSITY) {
+  if (comm_stage == COMM_RMASS) {
+    for (int k = 0; k < n; ++k) buf[m++] = atom->rmass[list_[k]];
+  } else if (comm_stage == COMM_DENSITY) {
     const double *h = fluid->h();
     const double *rho = fluid->rho();
     for (int k = 0; k < n; ++k) {
@@ -654,7 +726,9 @@ int PairHypDiff::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 void PairHypDiff::unpack_forward_comm(int n, int first, double *buf)
 {
   int m = 0;
-  if (comm_stage == COMM_DENSITY) {
+  if (comm_stage == COMM_RMASS) {
+    for (int i = first; i < first + n; ++i) atom->rmass[i] = buf[m++];
+  } else if (comm_stage == COMM_DENSITY) {
     double *h = fluid->h();
     double *rho = fluid->rho();
     for (int i = first; i < first + n; ++i) {

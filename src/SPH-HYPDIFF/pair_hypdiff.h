@@ -71,6 +71,11 @@ class PairHypDiff : public Pair {
   // cutoff. Returns false (and changes nothing) when neighbour lists of other styles exist.
   bool grow_cutoff();
   double cutoff() const { return cut_global; }
+  // Every pair of atom types must reach this style (the SPH sums need every neighbour): under
+  // pair_style hybrid a type pair given to another sub-style, or to none, is skipped in this
+  // style's neighbour lists. Errors naming the first such pair; called by fix hypdiff/fluid's
+  // init (after the pair's init_one calls). hybrid/overlay with pair_coeff * * is fine.
+  void check_type_coverage() const;
   int cutoff_growths = 0;    // grow_cutoff() calls since the pair style was defined
 
   class FixHypDiffFluid *fluid = nullptr;
@@ -119,11 +124,15 @@ class PairHypDiff : public Pair {
   bool cut_auto = true;
   double cut_auto_factor = 1.3;
   int nmax = 0;
-  enum CommStage { COMM_DENSITY, COMM_CMAT };
+  enum CommStage { COMM_DENSITY, COMM_CMAT, COMM_RMASS };
+  // per-atom masses of a fix property/atom without 'ghost yes' (no atom style carries them to
+  // ghosts then): the engine sends them itself before each density pass
+  bool comm_rmass = false;
   CommStage comm_stage = COMM_DENSITY;
   std::vector<double> rbuf, mbuf, sbuf;
   mutable std::vector<double> grad_volume, grad_packed, grad_out;    // scratch of field_gradients
   std::vector<int> jbuf;
+  std::vector<char> type_pair_used;    // (ntypes+1)^2: init_one(i, j) was called for i, j
   // own-support list of the last density pass: support_j/r[support_first[i] + k], k < support_num[i]
   std::vector<int> support_j;
   std::vector<double> support_r;

@@ -14,6 +14,7 @@
 #include "atom.h"
 #include "error.h"
 #include "fix_hypdiff_fluid.h"
+#include "force.h"
 #include "neigh_list.h"
 
 #include <algorithm>
@@ -55,7 +56,8 @@ void PairHypDiffGlass::force_pass(int, int)
       const double s = -mass_of(j) * c2 * (1.0 / rho[i] + 1.0 / rho[j]) * dw / r;
       fx += s * rij(0), fy += s * rij(1), fz += s * rij(2);
     });
-    const double mi = mass_of(i);
+    // mass velocity^2 / length to LAMMPS force units (csound is a velocity)
+    const double mi = force->mvv2e * mass_of(i);
     f[i][0] += mi * fx, f[i][1] += mi * fy, f[i][2] += mi * fz;
   }
 }

@@ -8,6 +8,7 @@
 #include "comm.h"
 #include "error.h"
 #include "fix_hypdiff_fluid.h"
+#include "force.h"
 #include "hypdiff_hydro.h"
 #include "hypdiff_lmp_util.h"
 #include "hypdiff_mhd.h"
@@ -72,17 +73,20 @@ void PairHypDiffHydro::settings(int narg, char **arg)
     if (strcmp(kw, "gamma") == 0) {
       need(iarg, kw);
       gamma = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(gamma > 1.0)) error->all(FLERR, "pair_style hypdiff/hydro gamma must be > 1");
+      if (!(gamma > 1.0) || !std::isfinite(gamma))
+        error->all(FLERR, "pair_style hypdiff/hydro gamma must be > 1 and finite, is {}", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "av_alpha") == 0) {
       need(iarg, kw);
       av_alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(av_alpha >= 0.0)) error->all(FLERR, "pair_style hypdiff/hydro av_alpha must be >= 0");
+      if (!(av_alpha >= 0.0) || !std::isfinite(av_alpha))
+        error->all(FLERR, "pair_style hypdiff/hydro av_alpha must be >= 0 and finite, is {}", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "av_beta") == 0) {
       need(iarg, kw);
       av_beta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(av_beta >= 0.0)) error->all(FLERR, "pair_style hypdiff/hydro av_beta must be >= 0");
+      if (!(av_beta >= 0.0) || !std::isfinite(av_beta))
+        error->all(FLERR, "pair_style hypdiff/hydro av_beta must be >= 0 and finite, is {}", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "balsara") == 0) {
       need(iarg, kw);
@@ -95,7 +99,8 @@ void PairHypDiffHydro::settings(int narg, char **arg)
     } else if (strcmp(kw, "courant") == 0) {
       need(iarg, kw);
       courant = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(courant > 0.0)) error->all(FLERR, "pair_style hypdiff/hydro courant must be > 0");
+      if (!(courant > 0.0) || !std::isfinite(courant))
+        error->all(FLERR, "pair_style hypdiff/hydro courant must be > 0 and finite, is {}", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "mhd") == 0) {
       need(iarg, kw);
@@ -309,7 +314,10 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
   const bool cleaning = MHD && clean;
   const bool resist = MHD && resist_alpha > 0.0;
   double dtmin = std::numeric_limits<double>::infinity();
-  double e_th = 0.0, e_mag = 0.0;
+  double e_th = 0.0, e_mag = 0.0, vmax = 0.0;
+  // u is a specific energy in velocity^2 units (B^2/rho too): the pair terms are in mass
+  // velocity^2 (/length); LAMMPS wants energy (/length): mvv2e (1 in lj, si, cgs, micro, nano)
+  const double fscale = force->mvv2e;
   for (int ii = 0; ii < half_list->inum; ++ii) {
     const int i = half_list->ilist[ii];
     if (!(ustate[i] > 0.0) && !bad_u_atom) bad_u_atom = atom->tag[i], bad_u_value = ustate[i];
@@ -365,6 +373,7 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
         const double fj = use_grad ? vgrad[j][9] : 1.0;
         visc = av_pi(mu, 0.5 * (ci + cj), 0.5 * (rhoi + rho[j]), av_alpha, av_beta, 0.5 * (fi + fj));
       }
+      vmax = std::max(vmax, visc);    // overflow check (check_overflow)
       const double mj = mass_of(j);
       const HydroPairBoth p = hydro_pair_both(mi, mj, rhoi, rho[j], Pi, pres[j], vij, gbar, visc);
       Vec3 fpair = p.f_i;
@@ -380,7 +389,7 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
         if (tensile) {
           const TensilePair t = tensile_correction_both(Vi, Vj, Bi, Bj, gbar, fbeta[i], fbeta[j]);
           force_i += t.f_i;
-          f[j][0] += t.f_j(0), f[j][1] += t.f_j(1), f[j][2] += t.f_j(2);
+          f[j][0] += fscale * t.f_j(0), f[j][1] += fscale * t.f_j(1), f[j][2] += fscale * t.f_j(2);
         }
         if (cleaning) {
           // the own gradients g_i = C_i grad_i W(h_i), g_j = C_j grad_i W(h_j): gbar = (g_i + g_j)/2
@@ -409,15 +418,16 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
         dBdt[j][0] += dB_j(0), dBdt[j][1] += dB_j(1), dBdt[j][2] += dB_j(2);
       }
       force_i += fpair;
-      f[j][0] -= fpair(0), f[j][1] -= fpair(1), f[j][2] -= fpair(2);
+      f[j][0] -= fscale * fpair(0), f[j][1] -= fscale * fpair(1), f[j][2] -= fscale * fpair(2);
       // the pair's virial (thermo press, compute pressure, stress/atom); the force is not
       // central with LESPH gradients or the Maxwell stress (the Borve correction is not a pair
       // force and is left out of the virial)
       if (vflag_either)
-        ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, fpair(0), fpair(1), fpair(2), rij(0), rij(1), rij(2));
+        ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, fscale * fpair(0), fscale * fpair(1), fscale * fpair(2),
+                     rij(0), rij(1), rij(2));
       dtmin = std::min(dtmin, pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
     }
-    f[i][0] += force_i(0), f[i][1] += force_i(1), f[i][2] += force_i(2);
+    f[i][0] += fscale * force_i(0), f[i][1] += fscale * force_i(1), f[i][2] += fscale * force_i(2);
     dudt_hydro[i] += du_i;
     // the pair's energy is the thermal energy m_i u_i (+ the magnetic m_i B_i^2/(2 rho_i)) of the
     // force pass's state (the predicted values of fix hypdiff/fluid integrate yes), so that
@@ -430,12 +440,61 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
       e_mag += em;
       e_i += em;
     }
-    if (eflag_global) eng_vdwl += e_i;
-    if (eflag_atom) eatom[i] += e_i;
+    if (eflag_global) eng_vdwl += fscale * e_i;
+    if (eflag_atom) eatom[i] += fscale * e_i;
   }
-  pvector[0] = e_th;
-  pvector[1] = e_mag;
+  pvector[0] = fscale * e_th;
+  pvector[1] = fscale * e_mag;
   dt_courant_local = dtmin;
+  visc_max = vmax;
+}
+
+/* ----------------------------------------------------------------------
+   a signal speed, viscosity or force that overflows (a huge gamma, av_alpha, av_beta) would give
+   a zero step limit, which leaves the step where it was, and end in a misleading cutoff error
+   or lost atoms: report the keyword and the atom
+------------------------------------------------------------------------- */
+
+void PairHypDiffHydro::check_overflow()
+{
+  const int nlocal = atom->nlocal;
+  double **f = atom->f;
+  tagint bad_c = 0, bad_f = 0;
+  double bad_cval = 0.0, bad_fval = 0.0;
+  for (int i = 0; i < nlocal && !bad_c; ++i)
+    if (!std::isfinite(csnd[i])) bad_c = atom->tag[i], bad_cval = csnd[i];
+  for (int i = 0; i < nlocal && !bad_f; ++i) {
+    const double fn = std::sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]);
+    if (!std::isfinite(fn) || !std::isfinite(dudt_hydro[i])) bad_f = atom->tag[i], bad_fval = fn;
+  }
+  int flags[4] = {bad_c ? 1 : 0, !(dt_courant_local > 0.0) ? 1 : 0, std::isfinite(visc_max) ? 0 : 1,
+                  bad_f ? 1 : 0};
+  int any[4];
+  MPI_Allreduce(flags, any, 4, MPI_INT, MPI_MAX, world);
+  if (!(any[0] || any[1] || any[2] || any[3])) return;
+  // the sound (fast) speed of an atom overflows: gamma (or u, or B) too large
+  if (any[0])
+    HypDiffUtil::error_if_bad_atom(
+        lmp, bad_c, bad_cval, "pair_style hypdiff/hydro",
+        fmt::format("has a non-finite signal speed (gamma = {}{}); gamma (or u{}) is too large: c_s =",
+                    gamma, mhd ? ", mhd yes" : "", mhd ? ", B" : ""));
+  const std::string visc = fmt::format("the artificial viscosity overflows: av_alpha = {} or av_beta = {} "
+                                       "is too large", av_alpha, av_beta);
+  // a non-finite force: the viscosity's doing where Pi_ij outweighs the pressure term P/rho^2
+  if (any[3] && !any[2]) {
+    const double *rho = fluid->rho();
+    double loc[2] = {visc_max, 0.0}, all[2];
+    for (int i = 0; i < nlocal; ++i) loc[1] = std::max(loc[1], pres[i] / (rho[i] * rho[i]));
+    MPI_Allreduce(loc, all, 2, MPI_DOUBLE, MPI_MAX, world);
+    if (all[0] > all[1]) any[2] = 1;
+  }
+  if (any[2] && any[3])
+    HypDiffUtil::error_if_bad_atom(lmp, bad_f, bad_fval, "pair_style hypdiff/hydro",
+                                   "gets a non-finite force (" + visc + "): |f| =");
+  if (any[1] || any[2])
+    error->all(FLERR, "pair_style hypdiff/hydro: the Courant step limit is not > 0: {}", visc);
+  HypDiffUtil::error_if_bad_atom(lmp, bad_f, bad_fval, "pair_style hypdiff/hydro",
+                                 "gets a non-finite force or du/dt (u or B too large?): |f| =");
 }
 
 void PairHypDiffHydro::force_pass(int, int)
@@ -483,6 +542,7 @@ void PairHypDiffHydro::force_pass(int, int)
   comm->reverse_comm(this);
   HypDiffUtil::error_if_bad_atom(lmp, bad_u_atom, bad_u_value, "pair_style hypdiff/hydro",
                                  "needs u > 0 (ideal gas), has u =");
+  check_overflow();
   hydro_stage = STAGE_ENGINE;    // the engine's own comm stages come first in the next evaluation
 }
 

@@ -102,6 +102,8 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   void prepare_state();
   void gradient_pass();
   template <bool LESPH, bool RECON, bool MHD> void pair_loop();
+  void check_overflow();
+  double visc_max = 0.0;    // largest viscous Pi_ij of the last pair loop (this rank)
   tagint bad_u_atom = 0;
   double bad_u_value = 0.0;
 };
