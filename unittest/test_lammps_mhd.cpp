@@ -233,6 +233,25 @@ TEST(MHD, DivergenceDiagnostic)
   EXPECT_LT(m, 0.05);
 }
 
+TEST(MHD, NonFiniteFieldIsReportedOnItsAtom)
+{
+  // |B|^2 = inf on one atom: the hydro stops naming that atom (not a neighbour it spoiled), and
+  // so does a diffusion channel aligned with B
+  for (const bool diffusion : {false, true}) {
+    std::vector<std::string> setup = {"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
+                                      "read_data " + GLASS, "fix fl all hypdiff/fluid integrate yes",
+                                      "pair_style hypdiff/hydro neighbors 64 mhd yes", "pair_coeff * *",
+                                      "set group all d_u 1.0", "set group all d2_B[1] 0.5"};
+    if (diffusion)
+      setup = {"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p", "read_data " + GLASS,
+               "fix fl all hypdiff/fluid static yes", "fix Bf all property/atom d2_B 3 ghost yes",
+               "pair_style hypdiff neighbors 64", "pair_coeff * *", "set group all d_u 1.0",
+               "set group all d2_B[1] 0.5", "fix diff all hypdiff/diffusion kappa_par 1 tau 1 align field B"};
+    const std::string msg = error_of(setup, {"set atom 17 d2_B[2] 1e300", "set atom 17 d2_B[3] 1e300", "run 1 post no"});
+    EXPECT_NE(msg.find("atom 17 has a non-finite"), std::string::npos) << msg;
+  }
+}
+
 TEST(MHD, BadInputs)
 {
   const std::vector<std::string> base = {"units lj", "atom_style atomic", "atom_modify map array",

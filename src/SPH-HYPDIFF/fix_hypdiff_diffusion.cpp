@@ -438,10 +438,18 @@ void FixHypDiffDiffusion::build_tensors()
 {
   const int nall = atom->nlocal + atom->nghost;
   double **B = align == Align::FIELD ? atom->darray[index_bfield] : nullptr;
+  // a NaN or inf field would read as "no field" (|B| > bmin is false) and silently switch the
+  // diffusion off there: stop, naming the local atom that carries it
+  tagint badb = 0;
+  double badval = 0.0;
   for (int i = 0; i < nall; ++i) {
     DiffusionTensor D;
-    if (align == Align::FIELD)
-      D = aligned_tensor(Vec3(B[i][0], B[i][1], B[i][2]), kpar[i], kperp[i], bmin, zero_rule);
+    if (align == Align::FIELD) {
+      const Vec3 Bi(B[i][0], B[i][1], B[i][2]);
+      if (i < atom->nlocal && !badb && !std::isfinite(Bi.squaredNorm()))
+        badb = atom->tag[i], badval = Bi.squaredNorm();
+      D = aligned_tensor(Bi, kpar[i], kperp[i], bmin, zero_rule);
+    }
     else if (align == Align::FIXED)
       D = aligned_tensor(fixed_dir, kpar[i], kperp[i], 0.0, zero_rule);
     else
@@ -449,6 +457,9 @@ void FixHypDiffDiffusion::build_tensors()
     dten[i][0] = D.b(0), dten[i][1] = D.b(1), dten[i][2] = D.b(2);
     dten[i][3] = D.kpar, dten[i][4] = D.kperp;
   }
+  if (align == Align::FIELD)
+    HypDiffUtil::error_if_bad_atom(lmp, badb, badval, fmt::format("fix hypdiff/diffusion {} align field {}", id, bfield_name),
+                                   fmt::format("has a non-finite field d2_{}: |B|^2 =", bfield_name));
 }
 
 /* ----------------------------------------------------------------------

@@ -244,7 +244,16 @@ void PairHypDiffHydro::prepare_state()
   }
   if (mhd) {
     const double *B = fluid->field_predicted(field_B);
-    for (int i = 0; i < nlocal; ++i) bstate[i][0] = B[3 * i], bstate[i][1] = B[3 * i + 1], bstate[i][2] = B[3 * i + 2];
+    tagint badb = 0;
+    double badval = 0.0;
+    for (int i = 0; i < nlocal; ++i) {
+      bstate[i][0] = B[3 * i], bstate[i][1] = B[3 * i + 1], bstate[i][2] = B[3 * i + 2];
+      const double b2 = B[3 * i] * B[3 * i] + B[3 * i + 1] * B[3 * i + 1] + B[3 * i + 2] * B[3 * i + 2];
+      if (!badb && !std::isfinite(b2)) badb = atom->tag[i], badval = b2;
+    }
+    // a NaN or inf B would spread to every neighbour in one step and be blamed on them
+    HypDiffUtil::error_if_bad_atom(lmp, badb, badval, "pair_style hypdiff/hydro mhd yes",
+                                   "has a non-finite magnetic field d2_B: |B|^2 =");
     if (clean) {
       const double *psi = fluid->field_predicted(field_psi);
       for (int i = 0; i < nlocal; ++i) psistate[i] = psi[i];
