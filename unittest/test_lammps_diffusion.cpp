@@ -175,6 +175,35 @@ TEST(Parameters, AtomStyleKappaAndSpeedEqualConstantsWhenUniform)
             1e-3);
 }
 
+// speed sound f: v_i = f c_s,i from the gas's u, re-evaluated as u diffuses; the same as an
+// atom-style speed variable f sqrt(gamma (gamma-1) d_u) evaluated every step
+TEST(Parameters, SpeedSoundIsTheGasSoundSpeedAsUChanges)
+{
+  Lmp a, b, c;
+  diffusion_scene(a, "lesph", UINIT_SMOOTH, "1", "0", "0",
+                  "kappa_par 0.5 speed sound 0.7 gamma 1.6666666666666667 align field B");
+  b.cmd("variable spd atom 0.7*sqrt(1.6666666666666667*(1.6666666666666667-1)*d_u)");
+  diffusion_scene(b, "lesph", UINIT_SMOOTH, "1", "0", "0",
+                  "kappa_par 0.5 speed v_spd every 1 gamma 1.6666666666666667 align field B");
+  EXPECT_NEAR(a.eval("f_diff"), b.eval("f_diff"), 1e-14 * b.eval("f_diff"));
+  for (Lmp *l : {&a, &b}) l->cmds({"timestep $(0.5*f_diff)", "run 20 post no"});
+  EXPECT_LT(max_abs_diff(field_u(a), field_u(b)), 1e-12);
+  // and not the same as a speed frozen at its initial values (u does change by O(1) here)
+  c.cmd("variable spd atom 0.7*sqrt(1.6666666666666667*(1.6666666666666667-1)*d_u)");
+  diffusion_scene(c, "lesph", UINIT_SMOOTH, "1", "0", "0",
+                  "kappa_par 0.5 speed v_spd every 1000 gamma 1.6666666666666667 align field B");
+  c.cmds({"timestep $(0.5*f_diff)", "run 20 post no"});
+  EXPECT_GT(max_abs_diff(field_u(a), field_u(c)), 1e-6);
+  // the hyperbolic step limit follows the gas, not kappa: 100 x kappa, the same step
+  Lmp d;
+  diffusion_scene(d, "lesph", UINIT_SMOOTH, "1", "0", "0",
+                  "kappa_par 50 speed sound 0.7 gamma 1.6666666666666667 align field B");
+  Lmp e;
+  diffusion_scene(e, "lesph", UINIT_SMOOTH, "1", "0", "0",
+                  "kappa_par 0.5 speed sound 0.7 gamma 1.6666666666666667 align field B");
+  EXPECT_NEAR(d.eval("f_diff"), e.eval("f_diff"), 1e-12 * e.eval("f_diff"));
+}
+
 // a spatially varying kappa (Spitzer-like kappa(u) would be the same mechanism): the step limit
 // follows the largest kappa
 TEST(Parameters, VaryingKappaSetsTheStepLimit)
@@ -320,6 +349,14 @@ INSTANTIATE_TEST_SUITE_P(
                      "tau must be > 0"},
         BadDiffusion{"zero_speed", {"fix d all hypdiff/diffusion kappa_par 1 speed 0 align isotropic"},
                      "speed must be > 0"},
+        BadDiffusion{"speed_sound_no_factor", {"fix d all hypdiff/diffusion kappa_par 1 speed sound"},
+                     "speed sound"},
+        BadDiffusion{"speed_sound_zero", {"fix d all hypdiff/diffusion kappa_par 1 speed sound 0 align isotropic"},
+                     "speed sound: the factor must be finite and > 0"},
+        BadDiffusion{"speed_sound_cold", {"set group all d_u 0.0",
+                                          "fix d all hypdiff/diffusion kappa_par 1 speed sound 1 align isotropic",
+                                          "run 0 post no"},
+                     "invalid speed"},
         BadDiffusion{"missing_kappa", {"fix d all hypdiff/diffusion tau 1 align isotropic"},
                      "kappa_par is required"},
         BadDiffusion{"tau_and_speed", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 speed 1"},

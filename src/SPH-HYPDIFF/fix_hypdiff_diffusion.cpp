@@ -101,8 +101,20 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
       iarg += 2;
     } else if (strcmp(kw, "speed") == 0) {
       need(iarg, 2, kw);
-      parse_param(speed_p, arg[iarg + 1], kw);
-      iarg += 2;
+      if (strcmp(arg[iarg + 1], "sound") == 0) {
+        // the signal speed of the gas (Owens' ChaNGa choice, physics.md §4.3b): v_i = f c_s,i,
+        // tau_i = kappa_i / v_i^2, so the diffusion never shortens the hydro's Courant step
+        need(iarg, 3, "speed sound");
+        speed_p.given = speed_p.sound = true;
+        speed_p.value = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+        if (!(speed_p.value > 0.0) || !std::isfinite(speed_p.value))
+          error->all(FLERR, "fix hypdiff/diffusion speed sound: the factor must be finite and > 0 (got {})",
+                     arg[iarg + 2]);
+        iarg += 3;
+      } else {
+        parse_param(speed_p, arg[iarg + 1], kw);
+        iarg += 2;
+      }
     } else if (strcmp(kw, "mode") == 0) {
       need(iarg, 2, kw);
       mode = choice(kw, arg[iarg + 1], {"hyperbolic", "parabolic"}) == 0 ? Mode::HYPERBOLIC
@@ -396,8 +408,15 @@ void FixHypDiffDiffusion::evaluate_parameters()
   } else if (tau_p.given) {
     fill(tau_p, tau, 0.0);
   } else {
-    fill(speed_p, tau, 0.0);    // tau = kappa_par / v^2
-    const int n = speed_p.ivar >= 0 ? nlocal : nall;    // variable: ghosts come by comm below
+    if (speed_p.sound) {
+      // v_i = f c_s,i from the gas's u now (locals; ghosts come by comm below)
+      const double *ugas = fluid->u();
+      for (int i = 0; i < nlocal; ++i) tau[i] = speed_p.value * ideal_gas_sound_speed(ugas[i], gamma);
+    } else {
+      fill(speed_p, tau, 0.0);
+    }
+    // tau = kappa_par / v^2
+    const int n = (speed_p.ivar >= 0 || speed_p.sound) ? nlocal : nall;    // variable: ghosts by comm
     for (int i = 0; i < n; ++i) tau[i] = tau[i] > 0.0 ? kpar[i] / (tau[i] * tau[i]) : tau[i];
   }
 
@@ -424,7 +443,7 @@ void FixHypDiffDiffusion::evaluate_parameters()
                                    "has an invalid " + (what.empty() ? std::string("parameter") : what) +
                                        " (kappa must be >= 0, tau > 0):");
   }
-  if (kpar_p.ivar >= 0 || kperp_p.ivar >= 0 || tau_p.ivar >= 0 || speed_p.ivar >= 0) {
+  if (varying_parameters()) {
     comm_stage = COMM_PARAMS;
     comm->forward_comm(this, 3);
   }
@@ -711,8 +730,7 @@ void FixHypDiffDiffusion::post_force(int)
 {
   grow_arrays();
   const bool reneighbored = neighbor->ago == 0;
-  const bool reevaluate = (kpar_p.ivar >= 0 || kperp_p.ivar >= 0 || tau_p.ivar >= 0 ||
-                           speed_p.ivar >= 0) && update->ntimestep % every == 0;
+  const bool reevaluate = varying_parameters() && update->ntimestep % every == 0;
   if (reneighbored || !fluid->static_particles) {
     // atoms were re-sorted or moved: parameters, tensors, pairs and grad u^n from scratch
     comm_stage = COMM_FIELD;

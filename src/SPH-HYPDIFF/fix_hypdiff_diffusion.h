@@ -77,6 +77,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
     std::string var;
     int ivar = -1;
     bool given = false;
+    bool sound = false;    // speed sound f: v_i = f c_s,i of the gas (value = f)
   };
   Param kpar_p, kperp_p, tau_p, speed_p;
   int every = 1;                   // re-evaluation interval of variable parameters
@@ -135,6 +136,11 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   void parse_param(Param &p, const char *arg, const char *keyword);
   void grow_arrays();
   void evaluate_parameters();
+  // parameters that change during a run: atom-style variables, or speed sound (u changes)
+  bool varying_parameters() const
+  {
+    return kpar_p.ivar >= 0 || kperp_p.ivar >= 0 || tau_p.ivar >= 0 || speed_p.ivar >= 0 || speed_p.sound;
+  }
   void build_tensors();
   void build_pair_list();
   void ensure_pair_list();
