@@ -214,3 +214,36 @@ TEST(PulseProfile, PeriodicImagesSum)
   EXPECT_NEAR(per(0.4), open(0.4) + open(-0.6) + open(1.4), 1e-12);
   EXPECT_NEAR(per(0.4), per(-0.6), 1e-12);
 }
+
+// ---- RKL2 super-time-stepping (Meyer, Balsara & Aslam 2014) ----
+TEST(RKL2, StableOverTheWholeRangeAndSecondOrder)
+{
+  for (int s : {2, 3, 5, 10, 20, 40}) {
+    const double zmax = -2.0 * rkl2_max_ratio(s);    // dt = dt_expl (s^2+s-2)/4, dt_expl = 2/|lambda|
+    double worst = 0.0;
+    for (int k = 0; k <= 4000; ++k) worst = std::max(worst, std::fabs(rkl2_amplification(zmax * k / 4000.0, s)));
+    EXPECT_LE(worst, 1.0 + 1e-12) << s;
+    // the local error of one step is O(z^3): halving z divides it by 8
+    const double e1 = rkl2_amplification(-1e-2, s) - std::exp(-1e-2);
+    const double e2 = rkl2_amplification(-5e-3, s) - std::exp(-5e-3);
+    EXPECT_NEAR(e1 / e2, 8.0, 0.1) << s;
+  }
+  // beyond the range it is not stable (the range is not a loose bound)
+  EXPECT_GT(std::fabs(rkl2_amplification(-2.0 * rkl2_max_ratio(20) * 1.05, 20)), 1.0);
+}
+
+TEST(RKL2, StagesAndWeights)
+{
+  EXPECT_EQ(rkl2_stages(0.5), 2);
+  EXPECT_EQ(rkl2_stages(1.0), 2);
+  EXPECT_EQ(rkl2_stages(2.0), 3);
+  EXPECT_EQ(rkl2_stages(2.5), 3);
+  EXPECT_EQ(rkl2_stages(2.5000001), 4);
+  for (double r : {1.7, 10.0, 123.4, 1e4}) {
+    const int s = rkl2_stages(r);
+    EXPECT_GE(rkl2_max_ratio(s), r);
+    EXPECT_LT(rkl2_max_ratio(s - 1), r);
+  }
+  // R(0) = 1 (to round-off): a field with L = 0 (a linear one) and sum m u are kept
+  for (int s : {2, 7, 33}) EXPECT_NEAR(rkl2_amplification(0.0, s), 1.0, 1e-14);
+}

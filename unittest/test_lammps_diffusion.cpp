@@ -204,6 +204,49 @@ TEST(Parameters, SpeedSoundIsTheGasSoundSpeedAsUChanges)
   EXPECT_NEAR(d.eval("f_diff"), e.eval("f_diff"), 1e-12 * e.eval("f_diff"));
 }
 
+// sts rkl2: the parabolic baseline with RKL2 super-time-stepping. Against the explicit baseline
+// at dt_expl/16 (first-order: its own error ~1.5e-4 here), at the same end time 24 dt_expl:
+// RKL2 at 2 dt_expl (3 stages) is 3.8x more accurate than the explicit scheme at its limit
+// dt_expl, at 4 dt_expl (4 stages) as accurate (measured max |du| 6.1e-4 and 2.1e-3 against
+// 2.3e-3; at 8 dt_expl 1.4e-2: the error grows faster than dt^2 once the glass-scale modes have
+// |lambda dt| >> 1, where RKL2 is stable but not accurate). sum m u is conserved to round-off and
+// the step limit is (s^2 + s - 2)/4 explicit limits at s = sts_max.
+TEST(SuperTimeStepping, RKL2AgainstTheExplicitBaseline)
+{
+  // a smooth field (a jump excites the stiffest modes, which RKL2 keeps stable but does not
+  // damp like the exact solution: it is not L-stable)
+  const std::string uinit = "1.0+0.5*sin(2*PI*x/10)+0.3*cos(2*PI*y/10)*sin(2*PI*z/10)";
+  const std::string args = "kappa_par 0.5 mode parabolic align field B";
+  auto run = [&](const std::string &extra, double mult, int steps, double *stages = nullptr,
+                 double *econs = nullptr, double *limit = nullptr, double *dte_out = nullptr) {
+    Lmp l;
+    diffusion_scene(l, "lesph", uinit, "1", "0.3", "0", args + extra);
+    const double lim = l.eval("f_diff");
+    const double dte = extra.empty() ? lim : lim / ((10 * 10 + 10 - 2) / 4.0);
+    const double e0 = l.eval("f_diff[2]");
+    l.cmds({"timestep " + std::to_string(mult * dte), "run " + std::to_string(steps) + " post no"});
+    if (stages) *stages = l.eval("f_diff[9]");
+    if (econs) *econs = std::fabs(l.eval("f_diff[2]") - e0) / e0;
+    if (limit) *limit = lim;
+    if (dte_out) *dte_out = dte;
+    return field_u(l);
+  };
+  double dte = 0.0, lim = 0.0, s2 = 0.0, s4 = 0.0, e4 = 1.0, dte_b = 0.0;
+  const auto ref = run("", 1.0 / 16.0, 384, nullptr, nullptr, nullptr, &dte);
+  const double err_expl = max_abs_diff(ref, run("", 1.0, 24));
+  const double err2 = max_abs_diff(ref, run(" sts rkl2 sts_max 10", 2.0, 12, &s2));
+  const double err4 = max_abs_diff(ref, run(" sts rkl2 sts_max 10", 4.0, 6, &s4, &e4, &lim, &dte_b));
+  std::printf("max |u - u_ref|: explicit at dt_expl %.3e, RKL2 at 2 dt_expl %.3e (%g stages), at 4 dt_expl "
+              "%.3e (%g stages)\n", err_expl, err2, s2, err4, s4);
+  EXPECT_NEAR(dte_b, dte, 1e-12 * dte);
+  EXPECT_NEAR(lim, dte * (10 * 10 + 10 - 2) / 4.0, 1e-12 * dte);
+  EXPECT_EQ(s2, 3.0);    // (3^2 + 3 - 2)/4 = 2.5 >= 2
+  EXPECT_EQ(s4, 4.0);    // (4^2 + 4 - 2)/4 = 4.5 >= 4 > (3^2 + 3 - 2)/4
+  EXPECT_LT(e4, 1e-13);
+  EXPECT_LT(err2, 0.4 * err_expl);
+  EXPECT_LT(err4, 1.2 * err_expl);
+}
+
 // a spatially varying kappa (Spitzer-like kappa(u) would be the same mechanism): the step limit
 // follows the largest kappa
 TEST(Parameters, VaryingKappaSetsTheStepLimit)
@@ -357,6 +400,16 @@ INSTANTIATE_TEST_SUITE_P(
                                           "fix d all hypdiff/diffusion kappa_par 1 speed sound 1 align isotropic",
                                           "run 0 post no"},
                      "invalid speed"},
+        BadDiffusion{"sts_hyperbolic", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 sts rkl2 align isotropic"},
+                     "sts rkl2 needs mode parabolic"},
+        BadDiffusion{"sts_unknown", {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rk4 align isotropic"},
+                     "none, rkl2"},
+        BadDiffusion{"sts_max_one", {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rkl2 sts_max 1 align isotropic"},
+                     "sts_max must be an integer from 2 to 10000"},
+        BadDiffusion{"sts_too_many_stages",
+                     {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rkl2 sts_max 2 align isotropic",
+                      "run 0 post no", "timestep 1000", "run 1 post no"},
+                     "more than sts_max"},
         BadDiffusion{"missing_kappa", {"fix d all hypdiff/diffusion tau 1 align isotropic"},
                      "kappa_par is required"},
         BadDiffusion{"tau_and_speed", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 speed 1"},

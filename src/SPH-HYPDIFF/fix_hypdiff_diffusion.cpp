@@ -33,7 +33,7 @@ using namespace HypDiff;
 static constexpr const char *KEYWORDS =
     "field, kappa_par, kappa_perp, tau, speed, mode, align, bzero, bmin, every, recon, "
     "recon_gradient, dtensor, volume, divergence, diss_gradient, alpha, beta, vdiss, gamma, epsilon, courant, "
-    "courant_parabolic, dtreset";
+    "courant_parabolic, dtreset, sts, sts_max";
 
 /* ---------------------------------------------------------------------- */
 
@@ -41,7 +41,7 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
 {
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 8;
+  size_vector = 9;
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
@@ -205,6 +205,16 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
       need(iarg, 2, kw);
       dtreset = utils::logical(FLERR, arg[iarg + 1], false, lmp);
       iarg += 2;
+    } else if (strcmp(kw, "sts") == 0) {
+      need(iarg, 2, kw);
+      sts_rkl2 = choice(kw, arg[iarg + 1], {"none", "rkl2"}) == 1;
+      iarg += 2;
+    } else if (strcmp(kw, "sts_max") == 0) {
+      need(iarg, 2, kw);
+      sts_max = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (sts_max < 2 || sts_max > 10000)
+        error->all(FLERR, "fix hypdiff/diffusion sts_max must be an integer from 2 to 10000 (got {})", arg[iarg + 1]);
+      iarg += 2;
     } else
       error->all(FLERR, "Unknown fix hypdiff/diffusion keyword '{}' (allowed: {})", kw, KEYWORDS);
   }
@@ -219,6 +229,9 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
   if (mode == Mode::PARABOLIC && speed_rule == SpeedRule::SIGNAL && alpha > 0.0)
     error->all(FLERR, "fix hypdiff/diffusion vdiss signal needs mode hyperbolic (sqrt(kappa/tau) is "
                "infinite at tau = 0); use vdiss min or sound, or alpha 0");
+  if (sts_rkl2 && mode != Mode::PARABOLIC)
+    error->all(FLERR, "fix hypdiff/diffusion sts rkl2 needs mode parabolic (super-time-stepping of the "
+               "parabolic baseline; the hyperbolic scheme has its own step)");
   if (align == Align::ISOTROPIC && kperp_p.given)
     error->all(FLERR, "fix hypdiff/diffusion align isotropic: kappa_perp is not used (D = kappa_par I)");
 }
@@ -753,11 +766,14 @@ void FixHypDiffDiffusion::post_force(int)
   const double dt = update->dt;
   tagint bad = 0;
   double badu = 0.0;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(mask[i] & groupbit)) continue;
-    u[i] += dt * dudt[i];
-    if (!std::isfinite(u[i]) && !bad) bad = atom->tag[i], badu = u[i];
+  if (sts_rkl2) {
+    rkl2_step();
+  } else {
+    for (int i = 0; i < atom->nlocal; ++i)
+      if (mask[i] & groupbit) u[i] += dt * dudt[i];
   }
+  for (int i = 0; i < atom->nlocal; ++i)
+    if ((mask[i] & groupbit) && !std::isfinite(u[i]) && !bad) bad = atom->tag[i], badu = u[i];
   HypDiffUtil::error_if_bad_atom(lmp, bad, badu, "fix hypdiff/diffusion",
                                  "diffused field d_" + field_name + " is not finite:");
   comm_stage = COMM_FIELD;
@@ -796,7 +812,61 @@ double FixHypDiffDiffusion::dt_limit() const
 {
   double all;
   MPI_Allreduce(&dt_limit_local, &all, 1, MPI_DOUBLE, MPI_MIN, world);
-  return all;
+  return all * sts_factor();
+}
+
+/* ----------------------------------------------------------------------
+   sts rkl2: one step dt of du/dt = L(u) in s RKL2 stages (hypdiff_diffusion.h), s the fewest
+   that are stable for dt against the explicit limit of the last pass A. On entry dudt = L(u^n)
+   (pass B of this step); each further stage is one evaluation of L: ghosts of the stage's u,
+   pass A (G, reconstruction gradients, Eq. 12 speeds), the parabolic flux F = -G, ghosts of F,
+   pass B. The weights of every stage sum to 1, so sum m u is conserved to round-off.
+------------------------------------------------------------------------- */
+
+void FixHypDiffDiffusion::evaluate_rate(bool refresh_field)
+{
+  if (refresh_field) {
+    comm_stage = COMM_FIELD;
+    comm->forward_comm(this, 1);
+  }
+  pass_a(true);
+  kick(0.0);    // parabolic: F = -G
+  comm_stage = COMM_PASS_B;
+  comm->forward_comm(this, reconstructs() ? 7 : 4);
+  pass_b();
+}
+
+void FixHypDiffDiffusion::rkl2_step()
+{
+  const double dt = update->dt;
+  const double dt_expl = dt_limit() / sts_factor();
+  const int s = rkl2_stages(dt / dt_expl);
+  if (s > sts_max)
+    error->all(FLERR, "fix hypdiff/diffusion {} sts rkl2: the step {} needs {} stages, more than sts_max "
+               "{} (explicit limit {}; raise sts_max or lower the step)", id, dt, s, sts_max, dt_expl);
+  sts_stages_last = s;
+  double *u = field();
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  sts_y0.assign(u, u + nlocal);
+  sts_l0.assign(dudt, dudt + nlocal);
+  sts_ym2 = sts_y0;
+  sts_ym1.resize(nlocal);
+  const double mut1 = rkl2_stage(1, s).mut;
+  for (int i = 0; i < nlocal; ++i) sts_ym1[i] = (mask[i] & groupbit) ? sts_y0[i] + mut1 * dt * sts_l0[i] : sts_y0[i];
+  for (int j = 2; j <= s; ++j) {
+    for (int i = 0; i < nlocal; ++i) u[i] = sts_ym1[i];
+    evaluate_rate(true);    // dudt = L(Y_{j-1})
+    const RKL2Stage c = rkl2_stage(j, s);
+    for (int i = 0; i < nlocal; ++i) {
+      if (!(mask[i] & groupbit)) continue;
+      const double y = c.mu * sts_ym1[i] + c.nu * sts_ym2[i] + (1.0 - c.mu - c.nu) * sts_y0[i] +
+          c.mut * dt * dudt[i] + c.gamt * dt * sts_l0[i];
+      sts_ym2[i] = sts_ym1[i];
+      sts_ym1[i] = y;
+    }
+  }
+  for (int i = 0; i < nlocal; ++i) u[i] = sts_ym1[i];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -815,7 +885,7 @@ double FixHypDiffDiffusion::compute_vector(int n)
   // before the first run (no init, no arrays): nothing to report yet
   // (or the field's fix property/atom deleted since: its slot is empty)
   if (index_field < 0 || nmax == 0 || !atom->dvector[index_field])
-    return n == 7 ? static_cast<double>(steps_done) : 0.0;
+    return n == 7 ? static_cast<double>(steps_done) : (n == 8 ? sts_stages_last : 0.0);
   const double *u = field();
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
@@ -855,6 +925,7 @@ double FixHypDiffDiffusion::compute_vector(int n)
       MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_SUM, world);
       return all[2] > 0.0 ? all[n - 5] / all[2] : 0.0;
     }
+    case 8: return sts_stages_last;
     default: return static_cast<double>(steps_done);
   }
 }

@@ -54,7 +54,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   // largest stable step of this channel (global), as set at the last pass A (inf before)
   double dt_limit() const;
   // HypDiff::FluidPhysics: the channel's step limit enters fix hypdiff/fluid's step (dt auto)
-  double step_limit_local() const override { return dt_limit_local; }
+  double step_limit_local() const override { return dt_limit_local * sts_factor(); }
   bool dtreset = false;
 
   enum class Mode { HYPERBOLIC, PARABOLIC };
@@ -95,6 +95,15 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   bool gamma_given = false;
   double epsilon = 0.01;
   double courant = 0.3, courant_parabolic = 0.4;
+  // sts rkl2 (mode parabolic): RKL2 super-time-stepping, up to sts_max stages per step; the
+  // step limit is the explicit one times (s^2 + s - 2)/4 at s = sts_max
+  bool sts_rkl2 = false;
+  int sts_max = 40;
+  int sts_stages_last = 1;    // stages of the last step (1: forward Euler)
+  double sts_factor() const { return sts_rkl2 ? HypDiff::rkl2_max_ratio(sts_max) : 1.0; }
+  std::vector<double> sts_y0, sts_l0, sts_ym1, sts_ym2;    // RKL2 stage values (local atoms)
+  void rkl2_step();
+  void evaluate_rate(bool refresh_field);
 
   // ---- per-atom state ----
   char *id_flux = nullptr;

@@ -157,6 +157,61 @@ inline double parabolic_dt_limit(double h, double kappa, double alpha, double vd
   return dt;
 }
 
+// ---- RKL2 super-time-stepping for the parabolic baseline (Meyer, Balsara & Aslam 2012, 2014) ----
+// One step dt of du/dt = L(u) in s stages; stable for dt <= dt_expl (s^2 + s - 2)/4, where
+// dt_expl is the forward-Euler limit, and second-order accurate. Each stage is one evaluation of
+// L (one ghost exchange of u and of the flux). With Y_0 = u^n:
+//   Y_1 = Y_0 + mut_1 dt L(Y_0)
+//   Y_j = mu_j Y_{j-1} + nu_j Y_{j-2} + (1 - mu_j - nu_j) Y_0 + mut_j dt L(Y_{j-1}) + gamt_j dt L(Y_0)
+//   u^{n+1} = Y_s
+// b_0 = b_1 = b_2 = 1/3, b_j = (j^2 + j - 2)/(2 j (j + 1)), a_j = 1 - b_j, w_1 = 4/(s^2 + s - 2),
+// mut_1 = b_1 w_1, mu_j = (2j - 1)/j b_j/b_{j-1}, nu_j = -(j - 1)/j b_j/b_{j-2}, mut_j = mu_j w_1,
+// gamt_j = -a_{j-1} mut_j. The weights of each stage sum to 1: a linear field (L = 0) and sum m u
+// (sum m L = 0) are kept exactly.
+inline double rkl2_b(int j) { return j < 2 ? 1.0 / 3.0 : (j * j + j - 2.0) / (2.0 * j * (j + 1.0)); }
+
+// the smallest s >= 2 with (s^2 + s - 2)/4 >= ratio = dt/dt_expl
+inline int rkl2_stages(double ratio)
+{
+  if (!(ratio > 1.0)) return 2;
+  // s^2 + s - (2 + 4 ratio) >= 0
+  int s = static_cast<int>(std::ceil(0.5 * (-1.0 + std::sqrt(9.0 + 16.0 * ratio))));
+  while ((s * s + s - 2.0) / 4.0 < ratio) ++s;
+  return std::max(s, 2);
+}
+inline double rkl2_max_ratio(int s) { return (s * s + s - 2.0) / 4.0; }
+
+struct RKL2Stage {
+  double mu = 0.0, nu = 0.0, mut = 0.0, gamt = 0.0;
+};
+// the coefficients of stage j (1 <= j <= s); for j = 1 only mut is used
+inline RKL2Stage rkl2_stage(int j, int s)
+{
+  RKL2Stage c;
+  const double w1 = 4.0 / (s * s + s - 2.0);
+  if (j == 1) {
+    c.mut = rkl2_b(1) * w1;
+    return c;
+  }
+  c.mu = (2.0 * j - 1.0) / j * rkl2_b(j) / rkl2_b(j - 1);
+  c.nu = -(j - 1.0) / j * rkl2_b(j) / rkl2_b(j - 2);
+  c.mut = c.mu * w1;
+  c.gamt = -(1.0 - rkl2_b(j - 1)) * c.mut;
+  return c;
+}
+
+// the amplification factor of one RKL2 step on du/dt = lambda u, z = lambda dt (unit tests)
+inline double rkl2_amplification(double z, int s)
+{
+  double y0 = 1.0, ym2 = 1.0, ym1 = 1.0 + rkl2_stage(1, s).mut * z;
+  for (int j = 2; j <= s; ++j) {
+    const RKL2Stage c = rkl2_stage(j, s);
+    const double y = c.mu * ym1 + c.nu * ym2 + (1.0 - c.mu - c.nu) * y0 + c.mut * z * ym1 + c.gamt * z * y0;
+    ym2 = ym1, ym1 = y;
+  }
+  return ym1;
+}
+
 }    // namespace HypDiff
 
 #endif
