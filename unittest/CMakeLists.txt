@@ -36,3 +36,9 @@ endif()
 add_test(NAME examples_diffusion
          COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_examples.py $<TARGET_FILE:lmp>
                  ${CMAKE_SOURCE_DIR}/examples)
+# seeded fuzz test of every style's keywords (issue 11 §3): 300 short runs on the test glass, each
+# must end in an ERROR or a finite run, never a crash, hang or NaN (~1 min; standard library only)
+add_test(NAME fuzz_styles
+         COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_styles.py $<TARGET_FILE:lmp> ${TEST_DATA}
+                 --seed 1 --runs 300)
+set_tests_properties(fuzz_styles PROPERTIES TIMEOUT 900)

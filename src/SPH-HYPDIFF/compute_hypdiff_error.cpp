@@ -9,6 +9,7 @@
 #include "domain.h"
 #include "error.h"
 #include "hypdiff_exact.h"
+#include "hypdiff_lmp_util.h"
 #include "memory.h"
 #include "update.h"
 
@@ -72,7 +73,15 @@ ComputeHypDiffError::ComputeHypDiffError(LAMMPS *lmp, int narg, char **arg) : Co
       else if (kw == "r2") r2 = num(iarg), iarg += 2;
       else if (kw == "dphi") dphi = num(iarg), iarg += 2;
       else if (kw == "phi0") phi0 = num(iarg), iarg += 2;
-      else if (kw == "images") images = static_cast<int>(num(iarg)), iarg += 2;
+      else if (kw == "images") {
+        // each image is one more term per atom and step: a few suffice (the patch spreads over
+        // 2 pi sqrt(kappa t)/r per image); a huge count would hang the run
+        const double v = num(iarg);
+        if (!(v >= 0.0 && v <= 1000.0) || v != std::floor(v))
+          error->all(FLERR, "compute hypdiff/error ring images must be an integer from 0 to 1000 (got {})",
+                     arg[iarg + 1]);
+        images = static_cast<int>(v), iarg += 2;
+      }
       else if (kw == "center") {
         if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "compute hypdiff/error center", error);
         cx = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -171,8 +180,17 @@ void ComputeHypDiffError::evaluate_exact()
       exact[i] = u0 + value;
     }
   }
-  for (int i = 0; i < nlocal; ++i)
+  // parameters whose exact solution over- or underflows (e.g. sigma0 = 1e308, whose square is inf)
+  // give NaN: stop, naming the atom and the problem's parameters, rather than print NaN norms
+  tagint bad = 0;
+  double badv = 0.0;
+  for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) exact[i] = 0.0;
+    else if (!bad && !std::isfinite(exact[i])) bad = atom->tag[i], badv = exact[i];
+  }
+  HypDiffUtil::error_if_bad_atom(lmp, bad, badv, "compute hypdiff/error",
+                                 fmt::format("has a non-finite exact solution (kappa {}, tau {}, t {}: a "
+                                             "parameter out of range?):", kappa, tau, t));
 }
 
 void ComputeHypDiffError::compute_peratom()
