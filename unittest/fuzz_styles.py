@@ -26,12 +26,17 @@ printed with the path, and a summary "N passed, M failed".  Exit status 1 on any
 Each case is generated from (seed, case number) alone, so `--case I` reruns case I of a seed.
 Only the Python standard library is used.
 
-Excluded on purpose (LAMMPS' own behaviour, not the package's; see the reply to the brief):
-the `run` and `timestep` commands, and the core commands of the scenes (read_data, set,
-velocity, neighbor, thermo) are never fuzzed.
+Excluded on purpose (LAMMPS' own behaviour, not the package's):
+- the core commands of the scenes (read_data, set, velocity, neighbor, timestep, run, thermo) are
+  never fuzzed;
+- a fixed pair cutoff between 20 and 1e200 (box length 10): LAMMPS' ghost-atom setup runs for ever
+  with any pair style (pair_style lj/cut 1e8 too);
+- when a compute read by the thermo's compute reduce is redefined between runs, the reduce is
+  redefined too: LAMMPS' compute reduce segfaults if its input changed from a per-atom vector to
+  an array (also with core computes, e.g. compute property/atom vx -> vx vy);
+- subnormal numbers (1e-308, 4.9e-324): LAMMPS' number parser refuses them ("out of range").
 """
 import argparse
-import math
 import os
 import random
 import re
@@ -51,7 +56,7 @@ ABSURD = ["nan", "inf", "-inf", "1e308", "-1e308", "NaN"]
 NONNUM = ["abc", "yes", '""']
 # extreme: finite values that the keyword checks may accept, to find overflows in the run
 # (no subnormals: LAMMPS' own number parser refuses them as out of range)
-EXTREME = ["1e300", "1e-300", "1e308", "2.3e-308", "1e-307", "1e-12", "1e12", "1e30"]
+EXTREME = ["1e300", "1e-300", "1e308", "2.3e-308", "1e-307", "1e-12", "1e12", "1e30", "1e6", "1e8"]
 EXTREME_INT = ["1", "2", "4096", "2147483647", "1000000"]
 CATEGORIES = ["valid", "valid", "valid", "boundary", "boundary", "boundary", "absurd", "absurd", "nonnum", "wrong"]
 WRONG = {
@@ -134,7 +139,17 @@ def gen_cutoff(rng, cat):
                            [rng.choice(["3.0", "3.5", "4.0", "5"])]])
     if rng.random() < 0.5:
         return ["auto", number(rng, cat, ["1.5"])]
-    return [number(rng, cat, ["3.5"])]
+    # a fixed cutoff far beyond the box (1e8 in a box of 10) makes LAMMPS' own ghost-atom setup run
+    # for ever with any pair style (pair lj/cut 1e8 too): excluded, core behaviour; 1e300 and 1e308
+    # stay (LAMMPS stops at once: "Cannot use neighbor bins - box size << cutoff")
+    while True:
+        rc = number(rng, cat, ["3.5"])
+        try:
+            if 20.0 < float(rc) < 1e200:
+                continue
+        except ValueError:
+            pass
+        return [rc]
 
 
 def gen_align(rng, cat):
@@ -406,7 +421,8 @@ class ErrorCompute(Cmd):
 
 
 def make_case(seed, i, data):
-    """the input of case i of a seed: (text, description, nonfinite_allowed)"""
+    """the input of case i of a seed: (text, description, fuzzed command lines, the thermo column
+    whose inf the documentation announces or None)"""
     rng = random.Random(f"hypdiff-fuzz:{seed}:{i}")
     scene = rng.choice(["diffusion", "diffusion", "hydro", "hydro", "mhd", "glass"])
     mhd = scene == "mhd"

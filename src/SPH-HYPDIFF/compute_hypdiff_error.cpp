@@ -170,6 +170,16 @@ void ComputeHypDiffError::evaluate_exact()
   } else {
     const double prd[3] = {domain->xprd, domain->yprd, domain->zprd};
     const int per[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+    // the periodic profiles sum the images within ~40 widths: a pulse wider than a few hundred
+    // box lengths (huge sigma0, kappa or time) would sum millions of images per atom (a hang)
+    // or overflow the image count; refuse it
+    const double front = parabolic ? std::sqrt(2.0 * kappa * std::max(t, 0.0))
+                                   : std::sqrt(kappa / tau) * std::max(t, 0.0);
+    const double width = sigma0 + front;
+    for (int d = 0; d < 3; ++d)
+      if (per[d] && !(40.0 * width <= 1e4 * prd[d]))
+        error->all(FLERR, "compute hypdiff/error pulse: the pulse (width sigma0 + front = {}) is wider than "
+                   "250 box lengths ({}) at t = {}: sigma0, kappa or the time is out of range", width, prd[d], t);
     const TelegraphGaussianProfile along(t, kappa, tau_eff, sigma0, per[axis] ? prd[axis] : 0.0);
     for (int i = 0; i < nlocal; ++i) {
       if (!(mask[i] & groupbit)) continue;
@@ -217,6 +227,10 @@ void ComputeHypDiffError::compute_vector()
   vector[0] = all[2] > 0.0 ? all[0] / all[2] : 0.0;
   vector[1] = all[2] > 0.0 ? std::sqrt(all[1] / all[2]) : 0.0;
   vector[2] = mx;
+  // differences beyond ~1e154 overflow the sum of squares: say so instead of printing inf
+  if (!std::isfinite(vector[0]) || !std::isfinite(vector[1]) || !std::isfinite(vector[2]))
+    error->all(FLERR, "compute hypdiff/error: the error norms overflow (largest difference {}): the field "
+               "or the exact solution's values are out of range", mx);
   vector[3] = all[2];
   vector[4] = elapsed();
 }
