@@ -10,6 +10,7 @@ foreach(t kernel density geometry exact limiter diffusion hydro mhd)
   target_compile_definitions(test_${t} PRIVATE SPH_HYPDIFF_POTENTIALS="${SPH_HYPDIFF_POTENTIALS}"
                             SPH_HYPDIFF_TEST_DATA="${TEST_DATA}")
   add_test(NAME unit_${t} COMMAND test_${t})
+  list(APPEND SPH_HYPDIFF_TEST_TARGETS test_${t})
 endforeach()
 
 foreach(t foundation diffusion hydro mhd robustness)
@@ -18,6 +19,7 @@ foreach(t foundation diffusion hydro mhd robustness)
   target_compile_definitions(test_lammps_${t} PRIVATE SPH_HYPDIFF_TEST_DATA="${TEST_DATA}")
   add_test(NAME lammps_${t} COMMAND test_lammps_${t})
   set_tests_properties(lammps_${t} PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${SPH_HYPDIFF_POTENTIALS}")
+  list(APPEND SPH_HYPDIFF_TEST_TARGETS test_lammps_${t})
 endforeach()
 
 # rank-count agreement (1, 2, 4 ranks) and restart round trip, with the built lmp
@@ -42,3 +44,16 @@ add_test(NAME fuzz_styles
          COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_styles.py $<TARGET_FILE:lmp> ${TEST_DATA}
                  --seed 1 --runs 300)
 set_tests_properties(fuzz_styles PROPERTIES TIMEOUT 900)
+
+# SPH_HYPDIFF_SANITIZE: the test executables are instrumented too, and every test (the script tests
+# run the instrumented lmp) gets the sanitizer runtime options
+if(SPH_HYPDIFF_SANITIZE)
+  foreach(tgt ${SPH_HYPDIFF_TEST_TARGETS})
+    target_compile_options(${tgt} PRIVATE ${SPH_HYPDIFF_SAN_COMPILE})
+    target_link_options(${tgt} PRIVATE ${SPH_HYPDIFF_SAN_LINK})
+  endforeach()
+  get_property(_tests DIRECTORY PROPERTY TESTS)
+  foreach(tst ${_tests})
+    set_property(TEST ${tst} APPEND PROPERTY ENVIRONMENT ${SPH_HYPDIFF_SAN_ENV})
+  endforeach()
+endif()

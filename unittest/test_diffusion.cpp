@@ -93,6 +93,27 @@ TEST(Speeds, Eq12Readings)
   EXPECT_EQ(dissipation_speed(0.0, 0.1, cs, 1.0, SpeedRule::MIN), 0.0);
 }
 
+// diss_aligned yes: the Kurganov-Tadmor speed of the pair direction, sqrt(r.D.r/(r^2 tau)), capped
+// at the isotropic Eq. 12 speed; zero across a field with kappa_perp = 0.
+TEST(Speeds, AlignedDissipationSpeedFollowsTheTensor)
+{
+  DiffusionTensor D;
+  D.b = Vec3(1.0, 0.0, 0.0), D.kpar = 4.0, D.kperp = 0.0;
+  const double tau = 1.0, viso = 10.0;
+  EXPECT_DOUBLE_EQ(aligned_dissipation_speed(D, Vec3(0.3, 0.0, 0.0), 0.09, tau, viso), 2.0);
+  EXPECT_DOUBLE_EQ(aligned_dissipation_speed(D, Vec3(0.0, 0.0, 0.5), 0.25, tau, viso), 0.0);
+  // 60 degrees from the field: r.D.r/r^2 = kpar cos^2 = 1
+  const Vec3 r(0.5, 0.0, std::sqrt(3.0) / 2.0);
+  EXPECT_NEAR(aligned_dissipation_speed(D, r, r.squaredNorm(), tau, viso), 1.0, 1e-14);
+  // the cap (the particle's isotropic speed) and the parabolic limit
+  EXPECT_DOUBLE_EQ(aligned_dissipation_speed(D, Vec3(1.0, 0.0, 0.0), 1.0, tau, 1.5), 1.5);
+  EXPECT_DOUBLE_EQ(aligned_dissipation_speed(D, r, r.squaredNorm(), 0.0, 1.5), 1.5);
+  // isotropic tensor: the pair speed is the particle's speed whatever the direction
+  const DiffusionTensor I = isotropic_tensor(4.0);
+  EXPECT_DOUBLE_EQ(aligned_dissipation_speed(I, Vec3(0.0, 0.2, 0.0), 0.04, tau, 2.0), 2.0);
+  EXPECT_DOUBLE_EQ(aligned_dissipation_speed(I, Vec3(0.0, 0.2, 0.0), 0.04, tau, 3.0), 2.0);
+}
+
 TEST(StepLimits, HyperbolicAndParabolic)
 {
   // signal speed 1 dominates alpha v = 0.5 (wave regime: C h/v = 0.03 > C_par h^2/kappa = 0.004)

@@ -83,6 +83,7 @@ INSTANTIATE_TEST_SUITE_P(
                       ConservationCase{"hyp_lesph_norecon", "lesph", "tau 1.0 recon no"},
                       ConservationCase{"hyp_sph_own_tensor", "sph", "tau 1.0 dtensor own volume rhoi"},
                       ConservationCase{"hyp_lesph_conjugate", "lesph", "tau 1.0 divergence conjugate diss_gradient pair"},
+                      ConservationCase{"hyp_lesph_diss_aligned", "lesph", "tau 1.0 recon yes diss_aligned yes"},
                       ConservationCase{"par_lesph", "lesph", "mode parabolic courant_parabolic 0.05"},
                       ConservationCase{"par_sph_dissipation", "sph", "mode parabolic alpha 0.5 recon yes"}),
     [](const auto &info) { return std::string(info.param.name); });
@@ -118,10 +119,11 @@ TEST(Alignment, PerpendicularSlabKeepsItsStep)
   const double par = slab_change(true, "lesph", "recon yes");
   const double perp_recon = slab_change(false, "lesph", "recon yes");
   const double perp_norecon = slab_change(false, "lesph", "recon no");
+  const double perp_aligned = slab_change(false, "lesph", "recon yes diss_aligned yes");
   double max_noalpha = 0.0;
   const double perp_noalpha = slab_change(false, "lesph", "alpha 0", &max_noalpha);
-  std::printf("slab change L1: par %.4g, perp: recon %.4g, no recon %.4g, alpha 0 %.4g (max %.3g)\n",
-              par, perp_recon, perp_norecon, perp_noalpha, max_noalpha);
+  std::printf("slab change L1: par %.4g, perp: recon %.4g, no recon %.4g, diss_aligned %.4g, alpha 0 %.4g (max %.3g)\n",
+              par, perp_recon, perp_norecon, perp_aligned, perp_noalpha, max_noalpha);
   // On this small box (two steps 5 spacings apart) the leak fills a large part of the volume, so
   // the figures are not the slab example's (examples regression test: perpendicular L1 0.016).
   // Measured: par 0.489; perp 0.152 (recon), 0.196 (no recon), 0.043 (alpha 0, max 0.38). The
@@ -129,6 +131,9 @@ TEST(Alignment, PerpendicularSlabKeepsItsStep)
   // difference gradient (prototype-findings §3.1); reconstruction reduces it.
   EXPECT_GT(par, 2.5 * perp_recon);
   EXPECT_LT(perp_recon, 0.85 * perp_norecon);
+  // diss_aligned yes: the Eq. 11 speed of the pair direction (0 across the field): measured 0.103
+  // against 0.151 isotropic; what is left comes from oblique pairs and the flux operator itself
+  EXPECT_LT(perp_aligned, 0.8 * perp_recon);
   EXPECT_LT(perp_noalpha, 0.35 * perp_recon);
   EXPECT_GT(par, 8.0 * perp_noalpha);
 }
@@ -427,6 +432,8 @@ INSTANTIATE_TEST_SUITE_P(
                      "bzero: unknown value 'maybe' (allowed: none, isotropic)"},
         BadDiffusion{"unknown_vdiss", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 vdiss fast"},
                      "vdiss: unknown value 'fast' (allowed: min, sound, signal)"},
+        BadDiffusion{"unknown_diss_aligned", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 diss_aligned maybe"},
+                     "diss_aligned: unknown value 'maybe' (allowed: no, yes)"},
         BadDiffusion{"parabolic_signal_speed",
                      {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic vdiss signal alpha 1"},
                      "vdiss signal needs mode hyperbolic"},

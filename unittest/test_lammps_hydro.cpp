@@ -7,6 +7,7 @@
 #include "force.h"
 #include "pair_hypdiff.h"
 #include "lmp_fixture.h"
+#include "modify.h"
 
 #include <gtest/gtest.h>
 
@@ -204,6 +205,37 @@ TEST(Hydro, FrozenParticlesNeitherMoveNorHeat)
   EXPECT_EQ(dmax, 0.0);
 }
 
+// hold u GROUP: the group's atoms move but keep u (a heat reservoir: examples/mti case 5); the
+// other atoms heat and cool as before, bit for bit the same as far as the held u reaches them
+TEST(Hydro, HoldKeepsTheFieldOfAGroupWhileItMoves)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"region slab block INF INF INF INF 4 6 units box", "group res region slab", "neighbor 0.5 bin",
+          "fix fl all hypdiff/fluid integrate yes hold u res",
+          "pair_style hypdiff/hydro neighbors 64 cutoff auto 1.6", "pair_coeff * *",
+          "variable u0 atom 1.0+(x>5)", "set group all d_u v_u0",
+          "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0",
+          "fix keep all store/state 0 x d_u", "run 20 post no"});
+  auto *keep = l.lmp->modify->get_fix_by_id("keep");
+  ASSERT_NE(keep, nullptr);
+  int flag, cols;
+  const int iu = l.lmp->atom->find_custom("u", flag, cols);
+  const int bit = l.lmp->group->bitmask[l.lmp->group->find("res")];
+  double held_du = 0.0, held_dx = 0.0, free_du = 0.0;
+  for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+    const double du = std::fabs(l.lmp->atom->dvector[iu][i] - keep->array_atom[i][1]);
+    if (l.lmp->atom->mask[i] & bit) {
+      held_du = std::max(held_du, du);
+      held_dx = std::max(held_dx, std::fabs(l.lmp->atom->x[i][0] - keep->array_atom[i][0]));
+    } else
+      free_du = std::max(free_du, du);
+  }
+  EXPECT_EQ(held_du, 0.0);
+  EXPECT_GT(held_dx, 1e-3);    // they move
+  EXPECT_GT(free_du, 1e-4);    // the others do heat and cool
+}
+
 // a point blast on the test glass: the hot centre empties and its h grows past the first
 // cutoff; returns the final positions (by tag) and the cutoff reached
 namespace {
@@ -314,6 +346,13 @@ INSTANTIATE_TEST_SUITE_P(
                  "integrate yes moves particles and needs static no"},
         BadHydro{"dt_value", {"fix f all hypdiff/fluid integrate yes dt sometimes"},
                  "dt: unknown value 'sometimes' (allowed: auto, fixed)"},
+        BadHydro{"hold_group", {"fix f all hypdiff/fluid integrate yes hold u nosuchgroup"},
+                 "hold u: group 'nosuchgroup' does not exist"},
+        BadHydro{"hold_needs_integrate", {"fix f all hypdiff/fluid hold u all"}, "hold needs integrate yes"},
+        BadHydro{"hold_field",
+                 {"fix f all hypdiff/fluid integrate yes hold B all", "pair_style hypdiff/hydro", "pair_coeff * *",
+                  "set group all d_u 1", "run 0"},
+                 "hold B: not a field this fluid evolves (declared: u)"},
         BadHydro{"u_zero",
                  {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro", "pair_coeff * *",
                   "set group all d_u 1", "set atom 77 d_u 0", "run 0"},

@@ -32,7 +32,7 @@ using namespace HypDiff;
 
 static constexpr const char *KEYWORDS =
     "field, kappa_par, kappa_perp, tau, speed, mode, align, bzero, bmin, every, recon, "
-    "recon_gradient, dtensor, volume, divergence, diss_gradient, alpha, beta, vdiss, gamma, epsilon, courant, "
+    "recon_gradient, dtensor, volume, divergence, diss_gradient, alpha, beta, vdiss, diss_aligned, gamma, epsilon, courant, "
     "courant_parabolic, dtreset, sts, sts_max";
 
 /* ---------------------------------------------------------------------- */
@@ -187,6 +187,10 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
       need(iarg, 2, kw);
       const int c = choice(kw, arg[iarg + 1], {"min", "sound", "signal"});
       speed_rule = c == 0 ? SpeedRule::MIN : (c == 1 ? SpeedRule::SOUND : SpeedRule::SIGNAL);
+      iarg += 2;
+    } else if (strcmp(kw, "diss_aligned") == 0) {
+      need(iarg, 2, kw);
+      diss_aligned = choice(kw, arg[iarg + 1], {"no", "yes"}) == 1;
       iarg += 2;
     } else if (strcmp(kw, "gamma") == 0) {
       gamma = number(iarg, kw, 1.0, true);
@@ -648,7 +652,10 @@ void FixHypDiffDiffusion::pass_b()
     if (!(mask[i] & groupbit)) continue;
     const Vec3 Fi(F[3 * i], F[3 * i + 1], F[3 * i + 2]);
     const Vec3 gui(gu[3 * i], gu[3 * i + 1], gu[3 * i + 2]);
-    const double ui = u[i], rhoi = rho[i], vi = vd[i];
+    const double ui = u[i], rhoi = rho[i], vi = vd[i], taui = tau[i];
+    DiffusionTensor Di;
+    if (diss_aligned)
+      Di.b = Vec3(dten[i][0], dten[i][1], dten[i][2]), Di.kpar = dten[i][3], Di.kperp = dten[i][4];
     double sum = 0.0;
     const PairRecord *p = pairs.data() + pair_first[i];
     const PairRecord *const end = p + pair_num[i];
@@ -680,7 +687,16 @@ void FixHypDiffDiffusion::pass_b()
         n_zeroed += jump == 0.0 ? 1.0 : 0.0;
         n_capped += (jump != 0.0 && std::fabs(dstar) > std::fabs(delta)) ? 1.0 : 0.0;
       }
-      sum += dissipation_pair(mj, 0.5 * (rhoi + rho[j]), a, 0.5 * (vi + vd[j]), jump, p->geom);
+      double vbar = 0.5 * (vi + vd[j]);
+      if (diss_aligned) {
+        const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
+        const double r2 = rij.squaredNorm();
+        DiffusionTensor Dj;
+        Dj.b = Vec3(dten[j][0], dten[j][1], dten[j][2]), Dj.kpar = dten[j][3], Dj.kperp = dten[j][4];
+        vbar = 0.5 * (aligned_dissipation_speed(Di, rij, r2, taui, vi) +
+                      aligned_dissipation_speed(Dj, rij, r2, tau[j], vd[j]));
+      }
+      sum += dissipation_pair(mj, 0.5 * (rhoi + rho[j]), a, vbar, jump, p->geom);
     }
     dudt[i] = sum;
   }

@@ -91,6 +91,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   double alpha = -1.0;             // < 0: default (1 with recon, 0.5 without, 0 parabolic)
   double beta = 1.0;
   HypDiff::SpeedRule speed_rule = HypDiff::SpeedRule::MIN;
+  bool diss_aligned = false;       // Eq. 12 with the pair-direction diffusivity r.D.r (keyword diss_aligned)
   double gamma = 5.0 / 3.0;
   bool gamma_given = false;
   double epsilon = 0.01;

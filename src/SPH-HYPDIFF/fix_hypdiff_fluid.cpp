@@ -61,10 +61,19 @@ FixHypDiffFluid::FixHypDiffFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       courant_force = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(courant_force > 0.0)) error->all(FLERR, "fix hypdiff/fluid courant_force must be > 0");
       iarg += 2;
+    } else if (strcmp(arg[iarg], "hold") == 0) {
+      if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid hold", error);
+      const int g = group->find(arg[iarg + 2]);
+      if (g < 0)
+        error->all(FLERR, "fix hypdiff/fluid hold {}: group '{}' does not exist", arg[iarg + 1], arg[iarg + 2]);
+      holds.emplace_back(arg[iarg + 1], g);
+      iarg += 3;
     } else
-      error->all(FLERR, "Unknown fix hypdiff/fluid keyword '{}' (allowed: static, integrate, dt, courant_force)",
+      error->all(FLERR, "Unknown fix hypdiff/fluid keyword '{}' (allowed: static, integrate, dt, courant_force, hold)",
                  arg[iarg]);
   }
+  if (!holds.empty() && !integrate)
+    error->all(FLERR, "fix hypdiff/fluid hold needs integrate yes (it holds a field the fix integrates)");
   if (integrate && static_particles)
     error->all(FLERR, "fix hypdiff/fluid: integrate yes moves particles and needs static no");
   if (integrate) {
@@ -306,6 +315,19 @@ void FixHypDiffFluid::init()
   // the engine's init_one calls (after its init_style) tell which type pairs reach it
   if (auto *pair = HypDiffUtil::engine(lmp)) pair->check_type_coverage();
   collect_physics();
+  // hold NAME group: resolve the names now that every style has declared its fields
+  hold_bits.assign(fields.size(), 0);
+  for (const auto &hg : holds) {
+    size_t k = 0;
+    while (k < fields.size() && fields[k].name != hg.first) ++k;
+    if (k == fields.size()) {
+      std::string names;
+      for (const auto &fd : fields) names += (names.empty() ? "" : ", ") + fd.name;
+      error->all(FLERR, "fix hypdiff/fluid {} hold {}: not a field this fluid evolves (declared: {})", id,
+                 hg.first, names);
+    }
+    hold_bits[k] |= group->bitmask[hg.second];
+  }
   if (integrate) {
     // The force pass uses the predicted v and fields of the step. At the start of a run they are
     // kept where v and every field are still exactly what the last step left (a continued run,
@@ -374,9 +396,10 @@ void FixHypDiffFluid::initial_integrate(int)
     const int nc = fields[k].ncomp;
     double *val = field_values(k), *pred = field_predicted(k);
     const double *rate = rates[k];
+    const int held = hold_bits.empty() ? 0 : hold_bits[k];
     for (int i = 0; i < nlocal; ++i)
       for (int c = i * nc; c < (i + 1) * nc; ++c) {
-        const double dq = (rate && (mask[i] & groupbit)) ? dth * rate[c] : 0.0;
+        const double dq = (rate && (mask[i] & groupbit) && !(mask[i] & held)) ? dth * rate[c] : 0.0;
         val[c] += dq;
         pred[c] = val[c] + dq;
       }
@@ -403,9 +426,10 @@ void FixHypDiffFluid::final_integrate()
     const int nc = fields[k].ncomp;
     double *val = field_values(k), *last = field_last(k);
     const double *rate = rates[k];
+    const int held = hold_bits.empty() ? 0 : hold_bits[k];
     for (int i = 0; i < nlocal; ++i)
       for (int c = i * nc; c < (i + 1) * nc; ++c) {
-        if (rate && (mask[i] & groupbit)) val[c] += dth * rate[c];
+        if (rate && (mask[i] & groupbit) && !(mask[i] & held)) val[c] += dth * rate[c];
         last[c] = val[c];
       }
   }

@@ -102,6 +102,10 @@ class FixHypDiffFluid : public Fix {
     std::string fix_value, fix_kdk;    // internal property/atom fixes ("" where not ours)
   };
   std::vector<EvolvedField> fields;
+  // hold NAME group-ID: the field keeps its value on that group's atoms (they still move);
+  // names and group ids as given, resolved to per-field group bits at init
+  std::vector<std::pair<std::string, int>> holds;
+  std::vector<int> hold_bits;    // per field: OR of the groupbits that hold it
   std::vector<HypDiff::FluidPhysics *> physics;    // found at init: the pair and fixes
   std::vector<const double *> rates;               // per field, from the physics (nullptr: none)
   void collect_physics();

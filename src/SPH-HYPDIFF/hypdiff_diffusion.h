@@ -95,6 +95,23 @@ inline double dissipation_speed(double kappa, double tau, double cs, double beta
   }
 }
 
+// Eq. 12 along one pair (fix keyword diss_aligned yes): the waves of the hyperbolic system
+// travel along r-hat at sqrt(r.D.r / (r^2 tau)), so that is the Kurganov-Tadmor speed of the pair
+// direction; capped at the particle's isotropic Eq. 12 speed v_iso (whichever vdiss rule made it).
+// Across a field with kappa_perp = 0 it is 0: the dissipation adds no transport the tensor does
+// not have (the isotropic reading adds D_num ~ alpha v h / 2 in every direction, which erases the
+// MTI layer's vertical temperature gradient, examples/hydrostatic). tau <= 0 (parabolic): v_iso
+// wherever r.D.r > 0.
+inline double aligned_dissipation_speed(const DiffusionTensor &D, const Vec3 &rij, double r2,
+                                        double tau, double v_iso)
+{
+  const double br = D.b.dot(rij);
+  const double krr = D.kperp + (D.kpar - D.kperp) * (br * br / r2);
+  if (!(krr > 0.0)) return 0.0;
+  if (!(tau > 0.0)) return v_iso;
+  return std::min(std::sqrt(krr / tau), v_iso);
+}
+
 // Eq. 6, one pair's flux-divergence term in du_i/dt: -m_j (F_i + F_j).gbar / (rho_i rho_j).
 inline double flux_divergence_pair(double mj, double rhoi, double rhoj, const Vec3 &Fi,
                                    const Vec3 &Fj, const Vec3 &gbar)

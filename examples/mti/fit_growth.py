@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Growth rate of the MTI runs: least-squares fit of ln E_kin(band) against t/t_buoy over a window.
+
+  /usr/bin/python3 fit_growth.py out/*.hist [--t1 1] [--t2 4] [--png growth.png]
+
+E_kin grows as exp(2 sigma t); the printed ekin_rate is 2 sigma t_buoy (Balbus, fast conduction: 2).
+The window should sit in the linear phase: after the seed's transient (its sound waves and stable
+g-modes), before saturation. Also printed: <B_z^2/B^2> (band) at the end and its maximum, the final
+band temperature contrast dTband (1 = intact) and E_kin's maximum.
+"""
+import argparse
+import os
+
+import numpy as np
+
+
+def load(path):
+    d = np.loadtxt(path, comments="#", ndmin=2)
+    # fix print writes the first line twice at a run's start; keep strictly increasing time
+    keep = np.concatenate(([True], np.diff(d[:, 1]) > 0))
+    return d[keep]
+
+
+def fit(d, t1, t2, col=2):
+    t, e = d[:, 0], d[:, col]
+    m = (t >= t1) & (t <= t2) & (e > 0)
+    if m.sum() < 3:
+        return float("nan"), float("nan")
+    p, res, *_ = np.polyfit(t[m], np.log(e[m]), 1, full=True)
+    y = np.log(e[m])
+    r2 = 1.0 - (res[0] / ((y - y.mean()) ** 2).sum() if len(res) else 0.0)
+    return p[0], r2
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("hist", nargs="+")
+    ap.add_argument("--t1", type=float, default=1.0)
+    ap.add_argument("--t2", type=float, default=4.0)
+    ap.add_argument("--png", default=None)
+    args = ap.parse_args()
+    rows = []
+    for h in args.hist:
+        d = load(h)
+        rate, r2 = fit(d, args.t1, args.t2)
+        tag = os.path.basename(h).replace(".hist", "")
+        rows.append((tag, d, rate))
+        print(f"GROWTH tag={tag} window={args.t1:g}-{args.t2:g} ekin_rate={rate:.4f} r2={r2:.4f} "
+              f"t_end={d[-1, 0]:.3f} ekin0={d[0, 2]:.3e} ekin_end={d[-1, 2]:.3e} ekin_max={d[:, 2].max():.3e} "
+              f"bz2_end={d[-1, 4]:.4f} bz2_max={d[:, 4].max():.4f} dTband_end={d[-1, 5]:.4f}")
+    if args.png:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
+        for tag, d, rate in rows:
+            ax[0].semilogy(d[:, 0], d[:, 2], label=f"{tag} ({rate:.2f})")
+            ax[1].plot(d[:, 0], d[:, 4], label=tag)
+            ax[2].plot(d[:, 0], d[:, 5], label=tag)
+        t = np.linspace(0, max(r[1][-1, 0] for r in rows), 50)
+        e0 = rows[0][1][0, 2]
+        ax[0].semilogy(t, e0 * np.exp(2 * t), "k--", label="exp(2 t/t_buoy)")
+        ax[0].set_ylim(min(r[1][:, 2].min() for r in rows) / 3, max(r[1][:, 2].max() for r in rows) * 3)
+        ax[0].set_ylabel("<E_kin> band / (rho0 c_s0^2)")
+        ax[1].set_ylabel("<B_z^2/B^2> band")
+        ax[2].set_ylabel("band temperature contrast (1 = initial)")
+        for a in ax:
+            a.set_xlabel("t / t_buoy")
+        ax[0].legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(args.png, dpi=110)
+        print(f"wrote {args.png}")
+
+
+if __name__ == "__main__":
+    main()
