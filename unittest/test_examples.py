@@ -9,7 +9,8 @@ L1 at N), perpendicular leak reduced by reconstruction, and energy conservation 
 Then the Sod shock tube (nx = 32, 64) and the SPMHD examples at their smallest sizes (~25 s on one
 core): the Alfven wave (aligned nx = 16, 32 and rotated nx = 16: L1 of B_perp, convergence, energy
 drift), the field loop on the lattice (exact transport without cleaning; what cleaning costs) and
-the Orszag-Tang vortex to t = 0.5 (the divergence error, lower with cleaning).
+the Orszag-Tang vortex to t = 0.5 (the divergence error, lower with cleaning). Last the MTI at
+nx 8 (LESPH + recon against SPH, ~1 min).
 """
 import os
 import subprocess
@@ -106,6 +107,32 @@ def mhd(lmp, ex):
     print(f"MHD checks: {time.monotonic() - t0:.1f} s")
 
 
+def mti(lmp, ex):
+    """The MTI at its smallest size (nx 8: 2304 particles, 128 neighbours, to 0.6 t_buoy, ~20 s each):
+    LESPH + recon keeps the seed and turns the field towards vertical; SPH (with or without recon)
+    loses half the seed's energy and leaves the field horizontal (examples/mti/README.md)."""
+    t0 = time.monotonic()
+    folder = os.path.join(ex, "mti")
+    sys.path.insert(0, folder)
+    from fit_growth import load
+    res = {}
+    for gradient, recon in (("lesph", "yes"), ("sph", "no"), ("sph", "yes")):
+        out = tempfile.mkdtemp(prefix="hypdiff_mti_")
+        r = run(lmp, folder, "in.mti", tend=0.6, gradient=gradient, recon=recon, out=out, tag="t")
+        d = load(os.path.join(out, "t.hist"))
+        res[gradient + recon] = (d[-1, 2] / d[0, 2], d[-1, 4])
+        print(f"mti nx=8 {gradient} recon {recon}: E_kin(0.6 t_b)/E_kin(0) {res[gradient + recon][0]:.3f}, "
+              f"<B_z^2/B^2> {res[gradient + recon][1]:.4f}")
+    (el, bl), (es, bs), (esr, bsr) = res["lesphyes"], res["sphno"], res["sphyes"]
+    # measured: LESPH + recon 1.17 / 0.063; SPH 0.56 / 0.0016; SPH + recon 0.55 / 0.0022
+    check(el > 0.95, f"mti nx=8 LESPH + recon keeps the seed: E_kin ratio {el:.3f} > 0.95")
+    check(bl > 0.045, f"mti nx=8 LESPH + recon turns the field: <B_z^2/B^2> {bl:.4f} > 0.045")
+    for name, e, b in (("SPH", es, bs), ("SPH + recon", esr, bsr)):
+        check(e < 0.7, f"mti nx=8 {name} damps the seed: E_kin ratio {e:.3f} < 0.7")
+        check(b < 0.2 * bl, f"mti nx=8 {name}: <B_z^2/B^2> {b:.4f} < 0.2 x LESPH's {bl:.4f}")
+    print(f"MTI checks: {time.monotonic() - t0:.1f} s")
+
+
 def main():
     lmp, ex = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     slab = os.path.join(ex, "slab")
@@ -152,6 +179,7 @@ def main():
     check(l1[32] < 0.0225, f"sod nx=32 L1(rho) {l1[32]:.4g} < 0.0225")
     check(l1[64] < 0.75 * l1[32], f"sod converges: L1(64) {l1[64]:.4g} < 0.75 L1(32)")
     mhd(lmp, ex)
+    mti(lmp, ex)
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1
