@@ -38,6 +38,8 @@ def main():
     ap.add_argument("--t1", type=float, default=1.0)
     ap.add_argument("--t2", type=float, default=4.0)
     ap.add_argument("--png", default=None)
+    ap.add_argument("--linear", type=float, default=None,
+                    help="also draw exp(R t/t_buoy) (R = 2 sigma t_buoy of tools/mti/mti_linear.py)")
     args = ap.parse_args()
     rows = []
     for h in args.hist:
@@ -60,6 +62,8 @@ def main():
         t = np.linspace(0, max(r[1][-1, 0] for r in rows), 50)
         e0 = rows[0][1][0, 2]
         ax[0].semilogy(t, e0 * np.exp(2 * t), "k--", label="exp(2 t/t_buoy)")
+        if args.linear:
+            ax[0].semilogy(t, e0 * np.exp(args.linear * t), "k:", label=f"linear theory exp({args.linear:g} t/t_buoy)")
         ax[0].set_ylim(min(r[1][:, 2].min() for r in rows) / 3, max(r[1][:, 2].max() for r in rows) * 3)
         ax[0].set_ylabel("<E_kin> band / (rho0 c_s0^2)")
         ax[1].set_ylabel("<B_z^2/B^2> band")
