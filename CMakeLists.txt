@@ -22,6 +22,15 @@ endif()
 
 option(SPH_HYPDIFF_TESTS "Build the SPH-HYPDIFF unit and regression tests" ON)
 option(SPH_HYPDIFF_BENCH "Build the SPH-HYPDIFF micro benchmarks" OFF)
+# ASan + UBSan on the package's own sources and the tests only (LAMMPS' objects stay uninstrumented,
+# so the build is nearly as fast as the normal one); the executables link the sanitizer runtimes.
+# Use a build folder of its own: tools/bootstrap.sh asan (build-asan/) configures and tests it.
+option(SPH_HYPDIFF_SANITIZE "Instrument the SPH-HYPDIFF sources and tests with -fsanitize=address,undefined" OFF)
+set(SPH_HYPDIFF_SAN_COMPILE -fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g)
+set(SPH_HYPDIFF_SAN_LINK -fsanitize=address,undefined)
+# the runtime options every test gets (ctest ENVIRONMENT); LAMMPS and Open MPI leak at exit
+set(SPH_HYPDIFF_SAN_ENV "ASAN_OPTIONS=detect_leaks=0"
+                        "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
 include(cmake/LammpsSource.cmake)       # sets LAMMPS_TOP (a LAMMPS checkout with cmake/ and src/)
 
@@ -63,6 +72,14 @@ add_library(sphhypdiff_physics STATIC
   ${SPH_HYPDIFF_DIR}/hypdiff_exact.cpp)
 target_include_directories(sphhypdiff_physics PUBLIC ${SPH_HYPDIFF_DIR})
 target_link_libraries(sphhypdiff_physics PUBLIC Eigen3::Eigen)
+if(SPH_HYPDIFF_SANITIZE)
+  # per source (the lammps target is defined in LAMMPS' cmake folder: TARGET_DIRECTORY reaches it)
+  set_source_files_properties(${SPH_HYPDIFF_SOURCES} TARGET_DIRECTORY lammps
+                              PROPERTIES COMPILE_OPTIONS "${SPH_HYPDIFF_SAN_COMPILE}")
+  target_compile_options(sphhypdiff_physics PRIVATE ${SPH_HYPDIFF_SAN_COMPILE})
+  target_link_options(lmp PRIVATE ${SPH_HYPDIFF_SAN_LINK})
+  message(STATUS "SPH-HYPDIFF: ASan+UBSan on the package sources and tests (LAMMPS not instrumented)")
+endif()
 
 set(SPH_HYPDIFF_LMP $<TARGET_FILE:lmp>)
 set(SPH_HYPDIFF_POTENTIALS ${CMAKE_CURRENT_SOURCE_DIR}/potentials)

@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # One-step set-up on a fresh Debian (bookworm or later) machine, then one job:
 #
-#   bash tools/bootstrap.sh example   # install packages, build LAMMPS + SPH-HYPDIFF, run the main example
+#   bash tools/bootstrap.sh example   # install packages, build LAMMPS + SPH-HYPDIFF, run the headline (examples/headline)
 #   bash tools/bootstrap.sh test      # the same set-up, then the whole test suite (ctest)
 #   bash tools/bootstrap.sh build     # set-up and build only
+#   bash tools/bootstrap.sh asan      # ASan+UBSan build of the package's sources and tests only
+#                                     # (-DSPH_HYPDIFF_SANITIZE=ON, in build-asan/), then ctest there
+#                                     # (CTEST_ARGS, default: -E examples_diffusion, the ~3 min
+#                                     # example regression; CTEST_ARGS= runs every test)
 #
 # Environment: BUILD_DIR (default build), JOBS (default nproc), LAMMPS_SOURCE_DIR (your own LAMMPS
 # checkout instead of the fetched Debian trixie source), SPH_HYPDIFF_CACHE (source tarball cache).
@@ -11,7 +15,7 @@ set -euo pipefail
 job=${1:-build}
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-BUILD_DIR=${BUILD_DIR:-build}
+if [ "$job" = asan ]; then BUILD_DIR=${BUILD_DIR:-build-asan}; else BUILD_DIR=${BUILD_DIR:-build}; fi
 JOBS=${JOBS:-$(nproc)}
 
 # ---- Debian packages (only those missing; apt needs root or sudo) ----
@@ -39,6 +43,9 @@ export CCACHE_BASEDIR="$root"
 # ---- configure and build (the LAMMPS source is fetched, verified and cached by CMake) ----
 cmake_args=(-S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release)
 [ -n "${LAMMPS_SOURCE_DIR:-}" ] && cmake_args+=(-DLAMMPS_SOURCE_DIR="$LAMMPS_SOURCE_DIR")
+# asan: LAMMPS itself stays a Release build (ccache shares it with build/); only the package's
+# sources and the tests get -fsanitize=address,undefined -O1 -g (see CMakeLists.txt)
+if [ "$job" = asan ]; then cmake_args+=(-DSPH_HYPDIFF_SANITIZE=ON); else cmake_args+=(-DSPH_HYPDIFF_SANITIZE=OFF); fi
 # the configure log goes into the build folder: a clean clone stays clean
 mkdir -p "$BUILD_DIR"
 cmake "${cmake_args[@]}" > "$BUILD_DIR/configure.log" 2>&1 || { cat "$BUILD_DIR/configure.log"; exit 1; }
@@ -47,7 +54,12 @@ echo "bootstrap: built $BUILD_DIR/lmp"
 
 case "$job" in
   build) ;;
-  example) bash examples/glass/run.sh "$root/$BUILD_DIR/lmp" ;;
+  example) bash examples/headline/run.sh "$root/$BUILD_DIR/lmp" ;;
   test) ctest --test-dir "$BUILD_DIR" --output-on-failure ;;
-  *) echo "usage: tools/bootstrap.sh [build|example|test]" >&2; exit 2 ;;
+  asan)
+    # ctest sets ASAN_OPTIONS/UBSAN_OPTIONS per test; the same for a hand-run build-asan/lmp:
+    echo "bootstrap: run build-asan/lmp by hand with ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
+    # shellcheck disable=SC2086
+    ctest --test-dir "$BUILD_DIR" --output-on-failure ${CTEST_ARGS--E examples_diffusion} ;;
+  *) echo "usage: tools/bootstrap.sh [build|example|test|asan]" >&2; exit 2 ;;
 esac

@@ -351,7 +351,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "compute g all hypdiff/gradient d_u operator lesph", "run 0"},
                  "operator lesph needs pair_style hypdiff gradient lesph"},
         BadInput{"unknown_fix_keyword", {"fix fl all hypdiff/fluid moving yes"},
-                 "Unknown fix hypdiff/fluid keyword 'moving' (allowed: static, integrate, dt, courant_force)"},
+                 "Unknown fix hypdiff/fluid keyword 'moving' (allowed: static, integrate, dt, courant_force, hold)"},
         BadInput{"two_fluid_fixes", {"fix fl all hypdiff/fluid", "fix f2 all hypdiff/fluid"},
                  "Only one fix hypdiff/fluid may be defined"},
         BadInput{"unknown_atom_field", {"fix fl all hypdiff/fluid", "compute a all hypdiff/atom foo"},

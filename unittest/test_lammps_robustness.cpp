@@ -331,6 +331,12 @@ const std::vector<std::string> STATIC = {"fix fl all hypdiff/fluid static yes", 
 INSTANTIATE_TEST_SUITE_P(
     Robustness, SilentNonsense,
     ::testing::Values(
+        // units lj's default skin 0.3 on a glass of spacing 0.01: ~6e5 candidates per atom would
+        // overflow LAMMPS' neighbour page before its own check (a heap overflow, helper's ASan run)
+        Nonsense{"skin_beyond_cutoff",
+                 {"change_box all x scale 0.01 y scale 0.01 z scale 0.01 remap", "fix fl all hypdiff/fluid static yes",
+                  "pair_style hypdiff neighbors 64", "pair_coeff * *", "set group all d_u 1.0"},
+                 {"run 1"}, "use a skin of a fraction of the cutoff"},
         Nonsense{"negative_timestep", FLUID_FIXED, {"timestep -0.01", "run 2"},
                  "fix hypdiff/fluid fl: the timestep must be finite and > 0, is -0.01 (dt fixed"},
         Nonsense{"zero_timestep", FLUID_FIXED, {"timestep 0", "run 2"},

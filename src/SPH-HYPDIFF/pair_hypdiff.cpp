@@ -282,7 +282,35 @@ double PairHypDiff::init_one(int i, int j)
     const double n = atom->natoms / volume;
     cut_global = cut_auto_factor * std::max(std::cbrt(nngb_target / (FOUR_PI_3 * n)), support_max);
   }
+  check_list_capacity();
   return cut_global;
+}
+
+/* ----------------------------------------------------------------------
+   LAMMPS' neighbour build writes all of an atom's candidates into its page before it compares
+   their number with 'neigh_modify one' (npair_bin.cpp: "Neighbor list overflow" comes after the
+   writes): a list that outgrows 'one' writes past its page, a heap overflow that segfaults or
+   corrupts memory depending on the heap layout. Size 'one' from the mean number density here,
+   before neighbor->init() creates the pages; refuse a skin larger than the cutoff whose lists
+   would not fit (units lj's default skin 0.3 in a box of SPH scale) and absurd lists (> 1e6).
+------------------------------------------------------------------------- */
+
+void PairHypDiff::check_list_capacity()
+{
+  const double volume = domain->xprd * domain->yprd * domain->zprd;
+  if (atom->natoms <= 0 || !(volume > 0.0)) return;
+  const double reach = cut_global + neighbor->skin;
+  const double need = 1.5 * (atom->natoms / volume) * FOUR_PI_3 * reach * reach * reach;
+  if (need <= neighbor->oneatom) return;
+  if (neighbor->skin > cut_global || need > 1e6)
+    error->all(FLERR, "pair_style {}: cutoff {:.6g} + neighbor skin {:.6g} hold ~{:.3g} neighbour "
+               "candidates per atom at the mean density (neigh_modify one {}; raised automatically "
+               "up to 1e6 where the skin is below the cutoff): use a skin of a fraction of the "
+               "cutoff, e.g. neighbor {:.3g} bin (units lj's default skin is 0.3), or a smaller "
+               "cutoff", force->pair_style, cut_global, neighbor->skin, need / 1.5, neighbor->oneatom,
+               0.1 * cut_global);
+  neighbor->oneatom = static_cast<int>(need);
+  neighbor->pgsize = std::max(neighbor->pgsize, 10 * neighbor->oneatom);
 }
 
 void PairHypDiff::check_type_coverage() const

@@ -141,6 +141,7 @@ class PairHypDiff : public Pair {
   // the engine's passes need a full list (id 0); derived styles add theirs
   virtual void add_neighbor_requests();
   double grown_cutoff() const;
+  void check_list_capacity();    // init_one: 'neigh_modify one' for the lists of cutoff + skin
   void reset_settings();
   void finish_settings();
   void grow_arrays();
