@@ -60,6 +60,11 @@ val() { echo "$1" | tr ' ' '\n' | sed -n "s/^$2=//p"; }
   echo
   echo "Plot: mti_growth.png (E_kin, <B_z^2/B^2> and the band's temperature contrast against t/t_buoy)."
   echo
+  echo "Read with examples/mti/README.md: at this size LESPH + recon keeps the seed's motion and turns the"
+  echo "field, where SPH's dissipation stops both (the paper's ordering); but the rise of E_kin is not yet"
+  echo "the MTI's growth (an isotropic-conduction control rises almost alike, and the noise floor with the"
+  echo "Balsara switch is 60 % of the seed's energy): the growth rate needs nx >= 32 (the paper: 64)."
+  echo
   echo "## Field-aligned diffusion around a ring (examples/ring, N = 32, LESPH + recon)"
   echo
   echo "L1 against the exact solution $(val "$ringres" L1), heat outside the annulus $(val "$ringres" outside) of the initial excess,"
