@@ -45,6 +45,9 @@ add_test(NAME fuzz_styles
                  --seed 1 --runs 300)
 set_tests_properties(fuzz_styles PROPERTIES TIMEOUT 900)
 
+# the MTI's linear growth rate (tools/mti/mti_linear.py checks its limits when it runs)
+add_test(NAME mti_linear COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/mti/mti_linear.py)
+
 # SPH_HYPDIFF_SANITIZE: the test executables are instrumented too, and every test (the script tests
 # run the instrumented lmp) gets the sanitizer runtime options
 if(SPH_HYPDIFF_SANITIZE)

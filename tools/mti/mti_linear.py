@@ -41,6 +41,13 @@ def self_check():
     assert abs(s - math.sqrt(1.0 / 3.0)) < 1e-3 * math.sqrt(1.0 / 3.0), s
     # no conduction: a stable g-mode (N^2 > 0 here), no growth
     assert growth_rate(4 * math.pi / 0.1, math.pi / 0.1, 0.0) <= 1e-12
+    # weak conduction: the slow real root of the cubic, sigma ~ g omega_c |dlnT/dz| / N^2 (the two
+    # g-mode roots stay near +-i sqrt(f N^2)); here g |dlnT/dz| = 1/3, N^2 = -1/3 + 0.4 = 1/15
+    kx = 4 * math.pi / 0.1
+    kappa = 1e-9
+    wc = kappa * kx * kx / (5.0 / 3.0)
+    s = growth_rate(kx, math.pi / 0.1, kappa)
+    assert abs(s / (wc * (1.0 / 3.0) / (1.0 / 15.0)) - 1.0) < 1e-3, s
     # growth falls monotonically with slower conduction
     a, b = growth_rate(20.0, 10.0, 1e-2), growth_rate(20.0, 10.0, 1e-3)
     assert a > b > 0.0
