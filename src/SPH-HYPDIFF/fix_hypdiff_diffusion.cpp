@@ -588,8 +588,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
       continue;
     }
     Vec3 sum_grad = Vec3::Zero(), G = Vec3::Zero();
-    DiffusionTensor Di;
-    Di.b = Vec3(dten[i][0], dten[i][1], dten[i][2]), Di.kpar = dten[i][3], Di.kperp = dten[i][4];
+    const DiffusionTensor Di = tensor_at(i);
     const PairRecord *p = pairs.data() + pair_first[i];
     for (int k = 0; k < pair_num[i]; ++k, ++p) {
       const int j = p->j;
@@ -598,8 +597,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
       const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
       if (need_grad) sum_grad.noalias() += (mass[j] / rho[j] * du * p->w_r) * rij;
       if (with_flux_target) {
-        DiffusionTensor Dj;
-        Dj.b = Vec3(dten[j][0], dten[j][1], dten[j][2]), Dj.kpar = dten[j][3], Dj.kperp = dten[j][4];
+        const DiffusionTensor Dj = tensor_at(j);
         const Vec3 gf(p->gf[0], p->gf[1], p->gf[2]);
         G.noalias() += (Vj * du) * pair_tensor_apply(Di, Dj, gf, pair_average);
       }
@@ -653,9 +651,7 @@ void FixHypDiffDiffusion::pass_b()
     const Vec3 Fi(F[3 * i], F[3 * i + 1], F[3 * i + 2]);
     const Vec3 gui(gu[3 * i], gu[3 * i + 1], gu[3 * i + 2]);
     const double ui = u[i], rhoi = rho[i], vi = vd[i], taui = tau[i];
-    DiffusionTensor Di;
-    if (diss_aligned)
-      Di.b = Vec3(dten[i][0], dten[i][1], dten[i][2]), Di.kpar = dten[i][3], Di.kperp = dten[i][4];
+    const DiffusionTensor Di = diss_aligned ? tensor_at(i) : DiffusionTensor();
     double sum = 0.0;
     const PairRecord *p = pairs.data() + pair_first[i];
     const PairRecord *const end = p + pair_num[i];
@@ -691,10 +687,8 @@ void FixHypDiffDiffusion::pass_b()
       if (diss_aligned) {
         const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
         const double r2 = rij.squaredNorm();
-        DiffusionTensor Dj;
-        Dj.b = Vec3(dten[j][0], dten[j][1], dten[j][2]), Dj.kpar = dten[j][3], Dj.kperp = dten[j][4];
         vbar = 0.5 * (aligned_dissipation_speed(Di, rij, r2, taui, vi) +
-                      aligned_dissipation_speed(Dj, rij, r2, tau[j], vd[j]));
+                      aligned_dissipation_speed(tensor_at(j), rij, r2, tau[j], vd[j]));
       }
       sum += dissipation_pair(mj, 0.5 * (rhoi + rho[j]), a, vbar, jump, p->geom);
     }

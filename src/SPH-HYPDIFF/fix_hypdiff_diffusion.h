@@ -114,6 +114,13 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   double **grad_u = nullptr;    // reconstruction gradient (local + ghost)
   double **gflux = nullptr;     // G_i = (rho D.grad u)_i (local)
   double **dten = nullptr;      // b (3), kpar, kperp of D_i (local + ghost)
+  // D_i as stored in dten (local or ghost atom i)
+  HypDiff::DiffusionTensor tensor_at(int i) const
+  {
+    HypDiff::DiffusionTensor D;
+    D.b = HypDiff::Vec3(dten[i][0], dten[i][1], dten[i][2]), D.kpar = dten[i][3], D.kperp = dten[i][4];
+    return D;
+  }
   double *vdiss = nullptr;      // Eq. 12 speed (local + ghost)
   double *kpar = nullptr, *kperp = nullptr, *tau = nullptr;    // parameters (local + ghost)
   double *dudt = nullptr;       // scratch (local)
