@@ -48,6 +48,9 @@ set_tests_properties(fuzz_styles PROPERTIES TIMEOUT 900)
 # the MTI's linear growth rate (tools/mti/mti_linear.py checks its limits when it runs)
 add_test(NAME mti_linear COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/mti/mti_linear.py)
 
+# the thermal (entropy) mode's dispersion relations, Fourier cubic and telegraph quartic (tools/thermal)
+add_test(NAME thermal_mode_theory COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/thermal/thermal_mode.py --selftest)
+
 # SPH_HYPDIFF_SANITIZE: the test executables are instrumented too, and every test (the script tests
 # run the instrumented lmp) gets the sanitizer runtime options
 if(SPH_HYPDIFF_SANITIZE)
