@@ -45,6 +45,14 @@ add_test(NAME fuzz_styles
                  --seed 1 --runs 300)
 set_tests_properties(fuzz_styles PROPERTIES TIMEOUT 900)
 
+# the stability suite (tools/stability, tests.md §6 and issue 11 §2): every stiff and extreme case
+# PASSes, the expected failures are detected (exit 1 otherwise); the 1e5-step run is left out
+add_test(NAME stability_suite
+         COMMAND ${CMAKE_COMMAND} -E env HYPDIFF_STABILITY_OUT=${CMAKE_CURRENT_BINARY_DIR}/stability_out
+                 ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/stability/stability.py
+                 --lmp $<TARGET_FILE:lmp> --skip-long)
+set_tests_properties(stability_suite PROPERTIES TIMEOUT 900)
+
 # the MTI's linear growth rate (tools/mti/mti_linear.py checks its limits when it runs)
 add_test(NAME mti_linear COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/mti/mti_linear.py)
 

@@ -191,6 +191,7 @@ ENGINE = {
     "cutoff": K("float", None, gen_cutoff),
     "selfcorr": K("bool", ["yes", "no", "true", "off"]),
     "cond_max": K("float", ["1", "10", "1000", "1e6"]),
+    "density": K("enum", ["number", "mass"]),
 }
 GLASS = dict(ENGINE, csound=K("float", ["1.0", "0.5", "2.0", "1e-3"]))
 HYDRO = dict(ENGINE,
@@ -225,7 +226,8 @@ DIFFUSION = {
     "every": K("int", ["1", "2", "10", "1000"]),
     "recon": K("bool", ["yes", "no"]),
     "recon_gradient": K("enum", ["lesph", "sph"]),
-    "dtensor": K("enum", ["pair", "own"]),
+    "dtensor": K("enum", ["pair", "mean", "own"]),
+    "pair_density": K("enum", ["harmonic", "own"]),
     "volume": K("enum", ["rhoj", "rhoi"]),
     "divergence": K("enum", ["sum", "conjugate"]),
     "diss_gradient": K("enum", ["kernel", "pair"]),

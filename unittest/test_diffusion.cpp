@@ -52,8 +52,8 @@ TEST(DiffusionTensor, PairAverageVersusOwn)
   const DiffusionTensor Di = aligned_tensor(Vec3::UnitX(), 1.0, 0.0, 0.0, ZeroFieldRule::NONE);
   const DiffusionTensor Dj = aligned_tensor(Vec3::UnitY(), 1.0, 0.0, 0.0, ZeroFieldRule::NONE);
   const Vec3 g(1.0, 1.0, 0.0);
-  EXPECT_NEAR((pair_tensor_apply(Di, Dj, g, true) - Vec3(0.5, 0.5, 0.0)).norm(), 0.0, 1e-15);
-  EXPECT_NEAR((pair_tensor_apply(Di, Dj, g, false) - Vec3(1.0, 0.0, 0.0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((pair_conductivity_apply(Di, Dj, 1.0, 1.0, g, PairTensorRule::MEAN) - Vec3(0.5, 0.5, 0.0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((pair_conductivity_apply(Di, Dj, 1.0, 1.0, g, PairTensorRule::OWN) - Vec3(1.0, 0.0, 0.0)).norm(), 0.0, 1e-15);
 }
 
 TEST(FluxKick, ParabolicLimitAndPureWave)
@@ -160,6 +160,69 @@ TEST(PairTerms, AntisymmetricFromBothSides)
     const double duj = side(uj, ui, guj, gui, -rij, Fj, Fi, -gbar, mi, rhoj, rhoi, geom_j);
     EXPECT_NEAR(mi * dui + mj * duj, 0.0, 1e-15 * (std::fabs(mi * dui) + 1.0));
   }
+}
+
+// dtensor pair: the series conductance of the pair (harmonic mean of K = rho k)
+TEST(DiffusionTensor, HarmonicPairConductivity)
+{
+  const Vec3 g(0.3, -1.1, 0.7);
+  const DiffusionTensor Dx = aligned_tensor(Vec3::UnitX(), 2.0, 0.1, 0.0, ZeroFieldRule::NONE);
+  const DiffusionTensor Dy = aligned_tensor(Vec3(1.0, 1.0, 0.0), 2.0, 0.1, 0.0, ZeroFieldRule::NONE);
+  // equal density and magnitude: the paper's pair average rho (D_i + D_j)/2
+  const Vec3 h = pair_conductivity_apply(Dx, Dy, 1.7, 1.7, g, PairTensorRule::HARMONIC);
+  const Vec3 m = pair_conductivity_apply(Dx, Dy, 1.7, 1.7, g, PairTensorRule::MEAN);
+  EXPECT_NEAR((h - m).norm(), 0.0, 1e-15 * m.norm());
+  // symmetric in i <-> j (one conductance per pair)
+  EXPECT_NEAR((pair_conductivity_apply(Dx, Dy, 0.3, 5.0, g, PairTensorRule::HARMONIC) -
+               pair_conductivity_apply(Dy, Dx, 5.0, 0.3, g, PairTensorRule::HARMONIC)).norm(), 0.0, 1e-15);
+  // bounded by twice the smaller conductivity, however large the other side's (k and rho)
+  const DiffusionTensor weak = isotropic_tensor(1e-5), strong = isotropic_tensor(1e5);
+  for (double rhoj : {1e-3, 1.0, 1e3}) {
+    const Vec3 k = pair_conductivity_apply(weak, strong, 1.0, rhoj, g, PairTensorRule::HARMONIC);
+    EXPECT_LE(k.norm(), 2.0 * 1e-5 * g.norm() * (1.0 + 1e-12));
+    EXPECT_GT(k.norm(), 0.99 * 1e-5 * g.norm());    // and not below the smaller one
+    // MEAN: rho_i (k_i + k_j)/2, unbounded against particle i's own
+    const Vec3 km = pair_conductivity_apply(weak, strong, 1.0, rhoj, g, PairTensorRule::MEAN);
+    EXPECT_GT(km.norm(), 1e9 * k.norm());
+  }
+  // dense cold (rho 1) against dilute (rho 1e-3), same k: about 2 rho_dilute k, not rho_dense k
+  const DiffusionTensor D = isotropic_tensor(0.01);
+  const Vec3 kd = pair_conductivity_apply(D, D, 1.0, 1e-3, g, PairTensorRule::HARMONIC);
+  EXPECT_NEAR(kd.norm(), 2.0 * 1.0 * 1e-3 / (1.0 + 1e-3) * 0.01 * g.norm(), 1e-15);
+  // an insulating neighbour (D = 0, bzero none) conducts nothing
+  const DiffusionTensor none = aligned_tensor(Vec3::Zero(), 2.0, 0.0, 0.0, ZeroFieldRule::NONE);
+  EXPECT_EQ(pair_conductivity_apply(Dx, none, 1.0, 1.0, g, PairTensorRule::HARMONIC).norm(), 0.0);
+  EXPECT_EQ(pair_conductivity_apply(none, none, 1.0, 1.0, g, PairTensorRule::HARMONIC).norm(), 0.0);
+  // OWN: rho_i D_i
+  EXPECT_NEAR((pair_conductivity_apply(Dx, Dy, 2.0, 9.0, g, PairTensorRule::OWN) - 2.0 * Dx.apply(g)).norm(),
+              0.0, 1e-15);
+}
+
+// pair_density harmonic: antisymmetric, Eq. 6 where the densities agree, and a neighbour's weight
+// bounded by 2 m_j/rho_j whatever the density ratio
+TEST(PairTerms, HarmonicDensityDivergence)
+{
+  const Vec3 Fi(0.3, -0.2, 0.5), Fj(-0.1, 0.4, 0.2), gbar(-0.7, 0.1, 0.05), gi(-0.6, 0.1, 0.0);
+  const Vec3 gj(2.0 * gbar - gi);
+  for (double rhoj : {0.9, 1e-3, 1e3}) {
+    const double mi = 1.3, mj = 0.7 * rhoj, rhoi = 1.1;
+    const double a = flux_divergence_pair_harmonic(mj, rhoi, rhoj, Fi, Fj, gbar);
+    const double b = flux_divergence_pair_harmonic(mi, rhoj, rhoi, Fj, Fi, Vec3(-gbar));
+    EXPECT_NEAR(mi * a + mj * b, 0.0, 1e-15 * (std::fabs(mi * a) + 1e-300));
+    const double ca = flux_divergence_pair_conjugate_harmonic(mj, rhoi, rhoj, Fi, Fj, gi, gj);
+    const double cb = flux_divergence_pair_conjugate_harmonic(mi, rhoj, rhoi, Fj, Fi, Vec3(-gj), Vec3(-gi));
+    EXPECT_NEAR(mi * ca + mj * cb, 0.0, 1e-15 * (std::fabs(mi * ca) + 1e-300));
+    // the weight of j's flux per unit density F_j/rho_j in du_i/dt is at most 2 V_j = 2 m_j/rho_j
+    const Vec3 f(0.0, 0.0, 0.0);
+    const double wj = std::fabs(flux_divergence_pair_harmonic(mj, rhoi, rhoj, f, Vec3(rhoj * Vec3::UnitX()),
+                                                              Vec3::UnitX()));
+    EXPECT_LE(wj, 2.0 * mj / rhoj * (1.0 + 1e-12));
+  }
+  // equal densities: Eq. 6 as written
+  EXPECT_NEAR(flux_divergence_pair_harmonic(0.7, 1.2, 1.2, Fi, Fj, gbar),
+              flux_divergence_pair(0.7, 1.2, 1.2, Fi, Fj, gbar), 1e-15);
+  EXPECT_NEAR(flux_divergence_pair_conjugate_harmonic(0.7, 1.2, 1.2, Fi, Fj, gi, gj),
+              flux_divergence_pair_conjugate(0.7, 1.2, 1.2, Fi, Fj, gi, gj), 1e-15);
 }
 
 TEST(PairTerms, ConjugateDivergenceIsAntisymmetricAndAdjoint)

@@ -229,6 +229,34 @@ TEST(Masses, PerAtomMassesScaleDensityButNotH)
   EXPECT_NEAR(b.stat(2), a.stat(2), 1e-12);
 }
 
+// density number: rho_i = m_i n_i, so the volume m/rho = 1/n depends on the positions only
+TEST(Masses, NumberDensityKeepsVolumesAcrossAMassJump)
+{
+  auto make = [](Lmp &l, const char *density, bool jump) {
+    read_glass(l, "fix rm all property/atom rmass ghost yes");
+    l.cmds({"fix fl all hypdiff/fluid static yes",
+            std::string("pair_style hypdiff kernel wendland/c4 neighbors 64 density ") + density,
+            "pair_coeff * *", "set group all mass 1.0"});
+    if (jump) l.cmds({"region dilute block 5 INF INF INF INF INF units box",
+                      "set region dilute mass 1.0e-3"});
+    l.cmds({"variable n atom d_rho/mass", "compute nr all reduce min v_n", "compute nR all reduce max v_n",
+            "variable rm atom d_rho", "compute rr all reduce max v_rm", "run 0"});
+  };
+  Lmp equal_number, jump_number, jump_mass, equal_mass;
+  make(equal_number, "number", false);
+  make(jump_number, "number", true);
+  make(jump_mass, "mass", true);
+  make(equal_mass, "mass", false);
+  // equal masses: the two definitions agree (m sum W = sum m W) to round-off
+  EXPECT_NEAR(equal_number.eval("c_rr"), equal_mass.eval("c_rr"), 1e-14 * equal_mass.eval("c_rr"));
+  // number: n_i = rho_i/m_i is the same with and without the mass jump
+  EXPECT_NEAR(jump_number.eval("c_nr"), equal_number.eval("c_nr"), 1e-13 * equal_number.eval("c_nr"));
+  EXPECT_NEAR(jump_number.eval("c_nR"), equal_number.eval("c_nR"), 1e-13 * equal_number.eval("c_nR"));
+  // mass: a dilute particle next to the jump gets the dense side's mass in its density, so its
+  // volume m/rho shrinks by orders of magnitude
+  EXPECT_GT(jump_mass.eval("c_nR"), 100.0 * equal_number.eval("c_nR"));
+}
+
 TEST(StaticMode, GeometryComputedOncePerRun)
 {
   for (const char *stat : {"yes", "no"}) {
@@ -325,6 +353,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "Illegal pair_style hypdiff neighbors command: missing argument"},
         BadInput{"unknown_pair_keyword", {"fix fl all hypdiff/fluid", "pair_style hypdiff smooth 3"},
                  "Unknown pair_style hypdiff keyword 'smooth' (allowed: kernel, neighbors, hdef"},
+        BadInput{"bad_density", {"fix fl all hypdiff/fluid", "pair_style hypdiff density volume"},
+                 "density must be 'mass' or 'number', got 'volume'"},
         BadInput{"bad_hdef", {"fix fl all hypdiff/fluid", "pair_style hypdiff hdef exact"},
                  "hdef must be 'smooth' or 'count', got 'exact'"},
         BadInput{"bad_gradient", {"fix fl all hypdiff/fluid", "pair_style hypdiff gradient isph"},

@@ -32,8 +32,8 @@ using namespace HypDiff;
 
 static constexpr const char *KEYWORDS =
     "field, kappa_par, kappa_perp, tau, speed, mode, align, bzero, bmin, every, recon, "
-    "recon_gradient, dtensor, volume, divergence, diss_gradient, alpha, beta, vdiss, diss_aligned, gamma, epsilon, courant, "
-    "courant_parabolic, dtreset, sts, sts_max";
+    "recon_gradient, dtensor, volume, pair_density, divergence, diss_gradient, alpha, beta, vdiss, "
+    "diss_aligned, gamma, epsilon, courant, courant_parabolic, dtreset, sts, sts_max";
 
 /* ---------------------------------------------------------------------- */
 
@@ -163,11 +163,17 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
       iarg += 2;
     } else if (strcmp(kw, "dtensor") == 0) {
       need(iarg, 2, kw);
-      pair_average = choice(kw, arg[iarg + 1], {"pair", "own"}) == 0;
+      const int c = choice(kw, arg[iarg + 1], {"pair", "mean", "own"});
+      pair_tensor = c == 0 ? PairTensorRule::HARMONIC
+                           : (c == 1 ? PairTensorRule::MEAN : PairTensorRule::OWN);
       iarg += 2;
     } else if (strcmp(kw, "volume") == 0) {
       need(iarg, 2, kw);
       volume_j = choice(kw, arg[iarg + 1], {"rhoj", "rhoi"}) == 0;
+      iarg += 2;
+    } else if (strcmp(kw, "pair_density") == 0) {
+      need(iarg, 2, kw);
+      harmonic_density = choice(kw, arg[iarg + 1], {"harmonic", "own"}) == 0;
       iarg += 2;
     } else if (strcmp(kw, "divergence") == 0) {
       need(iarg, 2, kw);
@@ -561,7 +567,7 @@ void FixHypDiffDiffusion::ensure_pair_list()
 
 /* ----------------------------------------------------------------------
    pass A (Eq. 8): grad u for the reconstruction, Eq. 12 speed, step limit, and (optionally)
-   the parabolic flux G_i = rho_i sum_j V_j (u_j - u_i) Dbar_ij . G_ij
+   the parabolic flux G_i = sum_j V_j (u_j - u_i) K_ij . g_ij (K_ij the pair conductivity)
 ------------------------------------------------------------------------- */
 
 void FixHypDiffDiffusion::pass_a(bool with_flux_target)
@@ -599,7 +605,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
       if (with_flux_target) {
         const DiffusionTensor Dj = tensor_at(j);
         const Vec3 gf(p->gf[0], p->gf[1], p->gf[2]);
-        G.noalias() += (Vj * du) * pair_tensor_apply(Di, Dj, gf, pair_average);
+        G.noalias() += (Vj * du) * pair_conductivity_apply(Di, Dj, rho[i], rho[j], gf, pair_tensor);
       }
     }
     if (need_grad) {
@@ -607,7 +613,6 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
       grad_u[i][0] = gu(0), grad_u[i][1] = gu(1), grad_u[i][2] = gu(2);
     }
     if (with_flux_target) {
-      G *= rho[i];
       gflux[i][0] = G(0), gflux[i][1] = G(1), gflux[i][2] = G(2);
     }
     double cs = 0.0;
@@ -661,10 +666,14 @@ void FixHypDiffDiffusion::pass_b()
       const Vec3 gbar(p->gbar[0], p->gbar[1], p->gbar[2]);
       const Vec3 Fj(F[3 * j], F[3 * j + 1], F[3 * j + 2]);
       if (divergence_sum) {
-        sum += flux_divergence_pair(mj, rhoi, rho[j], Fi, Fj, gbar);
+        sum += harmonic_density ? flux_divergence_pair_harmonic(mj, rhoi, rho[j], Fi, Fj, gbar)
+                                : flux_divergence_pair(mj, rhoi, rho[j], Fi, Fj, gbar);
       } else {
         const Vec3 gf(p->gf[0], p->gf[1], p->gf[2]);
-        sum += flux_divergence_pair_conjugate(mj, rhoi, rho[j], Fi, Fj, gf, Vec3(2.0 * gbar - gf));
+        const Vec3 gj(2.0 * gbar - gf);
+        sum += harmonic_density
+            ? flux_divergence_pair_conjugate_harmonic(mj, rhoi, rho[j], Fi, Fj, gf, gj)
+            : flux_divergence_pair_conjugate(mj, rhoi, rho[j], Fi, Fj, gf, gj);
       }
       if (!dissipate) continue;
       const double delta = ui - u[j];

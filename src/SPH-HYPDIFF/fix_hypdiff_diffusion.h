@@ -83,9 +83,10 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   int every = 1;                   // re-evaluation interval of variable parameters
   bool recon = true;
   bool recon_lesph = true;         // reconstruction gradient C_i-corrected (else plain SPH)
-  bool pair_average = true;        // Eq. 8 tensor (D_i + D_j)/2, else D_i
+  HypDiff::PairTensorRule pair_tensor = HypDiff::PairTensorRule::HARMONIC;    // Eq. 8 tensor
   bool volume_j = true;            // Eq. 8 volume m_j/rho_j, else m_j/rho_i
   bool divergence_sum = true;      // Eq. 6 (F_i + F_j).gbar (paper), else the conjugate form
+  bool harmonic_density = true;    // Eq. 6 with the pair's harmonic density, else rho_i rho_j
   bool diss_kernel = true;         // Eq. 11 geometry from the plain kernel gradient average
                                    // (always dissipative), else from the pair gradient gbar
   double alpha = -1.0;             // < 0: default (1 with recon, 0.5 without, 0 parabolic)

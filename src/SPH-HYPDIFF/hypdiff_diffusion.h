@@ -56,11 +56,43 @@ inline DiffusionTensor isotropic_tensor(double kappa)
   return D;
 }
 
-// Eq. 8 pair tensor applied to g: the pair average (D_i + D_j)/2 (default) or D_i alone.
-inline Vec3 pair_tensor_apply(const DiffusionTensor &Di, const DiffusionTensor &Dj, const Vec3 &g,
-                              bool pair_average)
+// Eq. 8 pair tensor (fix keyword dtensor):
+enum class PairTensorRule {
+  HARMONIC,   // pair: the series conductance of the pair (default), below
+  MEAN,       // mean: rho_i (D_i + D_j)/2, the paper's pair average taken literally
+  OWN         // own:  rho_i D_i
+};
+// The largest eigenvalue of D: the diffusivity that sets the particle's wave speed and step.
+inline double tensor_magnitude(const DiffusionTensor &D) { return std::max(D.kpar, D.kperp); }
+
+// The pair's conductivity tensor applied to g, the term K_ij.g of the target flux G_i = sum_j V_j
+// (u_j - u_i) K_ij.g_ij (Eq. 8 with the density inside). With K = rho k (k = tensor_magnitude,
+// the conductivity of the gas), HARMONIC is the pair average of the two directions with the
+// magnitude of the harmonic mean of K_i, K_j:
+//   K_ij = H (D_i/k_i + D_j/k_j)/2 = (rho_i K_j D_i + rho_j K_i D_j)/(K_i + K_j),
+//   H = 2 K_i K_j/(K_i + K_j),
+// the series conductance of two media (Cleary & Monaghan 1999 for SPH heat conduction). Where
+// rho and k are the same on both sides it is rho (D_i + D_j)/2, the paper's choice (to
+// round-off). Its eigenvalues stay <= 2 min(K_i, K_j), so particle i's flux target never
+// carries more than twice its own conductivity: its wave speed and step limit stay its own.
+// MEAN carries rho_i (k_i + k_j)/2, unbounded against K_i: with kappa changing by decades
+// between neighbours the wave regime grows (tools/stability 4w); and where a dense cold gas
+// meets a hot dilute one, the dense particle next to the jump claims a flux rho_dense kappa
+// grad u that its dilute neighbours cannot supply, and goes negative (tools/stability 7).
+// Across a pair with K_i = 0 (bzero none) HARMONIC gives 0: an insulator conducts nothing.
+inline Vec3 pair_conductivity_apply(const DiffusionTensor &Di, const DiffusionTensor &Dj,
+                                    double rhoi, double rhoj, const Vec3 &g, PairTensorRule rule)
 {
-  return pair_average ? Vec3(0.5 * (Di.apply(g) + Dj.apply(g))) : Di.apply(g);
+  switch (rule) {
+    case PairTensorRule::OWN: return rhoi * Di.apply(g);
+    case PairTensorRule::MEAN: return Vec3((0.5 * rhoi) * (Di.apply(g) + Dj.apply(g)));
+    default: {
+      const double Ki = rhoi * tensor_magnitude(Di), Kj = rhoj * tensor_magnitude(Dj);
+      const double Ksum = Ki + Kj;
+      if (!(Ksum > 0.0)) return Vec3::Zero();
+      return Vec3(((rhoi * Kj) * Di.apply(g) + (rhoj * Ki) * Dj.apply(g)) / Ksum);
+    }
+  }
 }
 
 // Eqs 15-16, one semi-implicit kick of the flux over dt_kick (half a step in the KDK scheme):
@@ -117,6 +149,30 @@ inline double flux_divergence_pair(double mj, double rhoi, double rhoj, const Ve
                                    const Vec3 &Fj, const Vec3 &gbar)
 {
   return -mj * (Fi + Fj).dot(gbar) / (rhoi * rhoj);
+}
+
+// Eq. 6 with the pair's harmonic-mean density (fix keyword pair_density harmonic, the default):
+//   -m_j rho_h (f_i + f_j).gbar / (rho_i rho_j) = -m_j (F_i/rho_i + F_j/rho_j).gbar / rhobar,
+// f = F/rho the flux per unit density (-D grad u in the parabolic limit), rho_h = 2 rho_i rho_j /
+// (rho_i + rho_j), rhobar = (rho_i + rho_j)/2. Eq. 6 as written weights each flux by its own
+// particle's density: F_j = rho_j f_j enters du_i/dt as V_j (rho_j/rho_i) f_j, so across a
+// density jump of 1e3 the dilute particle receives its dense neighbour's conductivity x 1e3 and
+// the explicit step is 1e3 too long for it (u < 0 in one step, tools/stability 7). The harmonic
+// density is the series conductance of the pair (the Cleary & Monaghan 1999 mean of rho kappa
+// for a uniform kappa): the weight of a neighbour is at most 2 V_j for either particle, as the
+// Eq. 11 term's m_j/rhobar already is. Antisymmetric (energy conserving); where rho_i = rho_j
+// it is Eq. 6; where rho varies smoothly it differs by O(|r_ij|^2).
+inline double flux_divergence_pair_harmonic(double mj, double rhoi, double rhoj, const Vec3 &Fi,
+                                            const Vec3 &Fj, const Vec3 &gbar)
+{
+  return -mj * (Fi / rhoi + Fj / rhoj).dot(gbar) / (0.5 * (rhoi + rhoj));
+}
+// the conjugate form (below) with the harmonic density
+inline double flux_divergence_pair_conjugate_harmonic(double mj, double rhoi, double rhoj,
+                                                      const Vec3 &Fi, const Vec3 &Fj,
+                                                      const Vec3 &gi, const Vec3 &gj)
+{
+  return -mj * (Fi.dot(gi) / rhoi + Fj.dot(gj) / rhoj) / (0.5 * (rhoi + rhoj));
 }
 
 // The same term in the conjugate form of Biriukov & Price (2019), each flux with its own

@@ -84,6 +84,7 @@ void PairHypDiff::reset_settings()
   gradient = Gradient::LESPH;
   self_correction = true;
   cond_max = 1e3;
+  density_number = true;    // hypdiff/hydro sets its own default (mass)
   cut_auto = true;
   cut_auto_factor = 1.3;
 }
@@ -187,6 +188,15 @@ void PairHypDiff::parse_keyword(int narg, char **arg, int &iarg)
     need(1);
     self_correction = utils::logical(FLERR, arg[iarg + 1], false, lmp);
     iarg += 2;
+  } else if (key == "density") {
+    need(1);
+    if (strcmp(arg[iarg + 1], "mass") == 0) density_number = false;
+    else if (strcmp(arg[iarg + 1], "number") == 0)
+      density_number = true;
+    else
+      error->all(FLERR, "pair_style {} density must be 'mass' or 'number', got '{}'",
+                 force->pair_style, arg[iarg + 1]);
+    iarg += 2;
   } else if (key == "cond_max") {
     need(1);
     cond_max = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -196,7 +206,7 @@ void PairHypDiff::parse_keyword(int narg, char **arg, int &iarg)
   } else {
     error->all(FLERR,
                "Unknown pair_style {} keyword '{}' (allowed: kernel, neighbors, hdef, htol, "
-               "gradient, cutoff, selfcorr, cond_max{})",
+               "gradient, cutoff, selfcorr, density, cond_max{})",
                force->pair_style, key, extra_keywords());
   }
 }
@@ -471,7 +481,10 @@ void PairHypDiff::density_pass()
         nzero += rsq == 0.0;
       }
       for (int k = 0; k < n; ++k) rbuf[k] = std::sqrt(rbuf[k]);
-      for (int k = 0; k < n; ++k) mbuf[k] = mass_of(jbuf[k]);
+      if (density_number)
+        std::fill(mbuf.begin(), mbuf.begin() + n, 1.0);
+      else
+        for (int k = 0; k < n; ++k) mbuf[k] = mass_of(jbuf[k]);
     };
     auto solve = [&](double h_limit) {
       if (hdef == HDef::SMOOTH)
@@ -536,7 +549,9 @@ void PairHypDiff::density_pass()
     support_r.resize(base + inside);
     support_num[i] = inside;
     ncount[i] = inside;
-    rho[i] = density_sum(kernel, rbuf.data(), mbuf.data(), inside, mass_of(i), hr.h, f_self);
+    rho[i] = density_number
+        ? mass_of(i) * density_sum(kernel, rbuf.data(), mbuf.data(), inside, 1.0, hr.h, f_self)
+        : density_sum(kernel, rbuf.data(), mbuf.data(), inside, mass_of(i), hr.h, f_self);
     if (!(rho[i] > 0.0) || !std::isfinite(rho[i]) || !std::isfinite(h[i]))
       if (!bad_rho) bad_rho = tag[i], bad_rho_val = rho[i];
   }

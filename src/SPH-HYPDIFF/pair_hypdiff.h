@@ -50,6 +50,12 @@ class PairHypDiff : public Pair {
   Gradient gradient = Gradient::LESPH;
   bool self_correction = true;
   double cond_max = 1e3;
+  // density mass: rho_i = sum_j m_j W_ij (the standard sum); density number: rho_i = m_i n_i,
+  // n_i = sum_j W_ij, so V_i = m_i/rho_i = 1/n_i depends on the positions only (the volume
+  // elements of Saitoh & Makino 2013 / Hopkins 2013 with X = 1). Identical where the masses are
+  // equal; across a density jump set by masses on one glass it keeps every particle's volume
+  // (the mass sum gives the dilute particles next to the jump up to 1/300 of their volume).
+  bool density_number = true;
   double f_self = 1.0;    // self-contribution factor in use
 
   // ---- per-atom results of the last geometry evaluation (local atoms) ----

@@ -54,6 +54,9 @@ PairHypDiffHydro::~PairHypDiffHydro()
 void PairHypDiffHydro::settings(int narg, char **arg)
 {
   reset_settings();
+  // the hydro keeps the mass sum by default: its pressure follows rho too, and the examples'
+  // figures (hydrostatic, MTI) were measured with it; density number is the user's choice here
+  density_number = false;
   gamma = 5.0 / 3.0, av_alpha = 1.0, av_beta = 2.0, balsara = true, recon = false, courant = 0.4;
   mhd = false, clean = true, clean_sigma = 1.0, resist_alpha = 1.0, resist_speed = ResistSpeed::CROSS;
   tensile = true;

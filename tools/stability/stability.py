@@ -21,7 +21,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 GLASS = os.path.join(ROOT, "examples", "glass")
-OUT = os.path.join(HERE, "out")
+# where inputs, logs and dumps go (ctest points it into the build folder)
+OUT = os.path.abspath(os.environ.get("HYPDIFF_STABILITY_OUT", os.path.join(HERE, "out")))
 
 # ---------------------------------------------------------------- criteria (report header)
 EXT_TOL = 1e-3        # new extrema, fraction of the initial range, pure-diffusion cases
@@ -60,12 +61,43 @@ def pulse(cx=0.5, cy=0.5, cz=0.5, sigma=0.1, u0=1.0, amp=1.0):
     return (f"{u0!r}+{amp!r}*exp(-((x-{cx!r})^2+(y-{cy!r})^2+(z-{cz!r})^2)/(2.0*{sigma!r}^2))")
 
 
+def make_hydro_input(c):
+    """the LAMMPS input of a hydro case (moving particles, hypdiff/hydro + conduction on u):
+    E is the total energy sum m (v^2/2 + u), the step is the fluid's (dt auto, every step)"""
+    s = [HEAD, c["geometry"], "velocity all set 0 0 0\n", "neighbor 0.02 bin\n",
+         "neigh_modify every 1 delay 0 check yes\n", "fix fluid all hypdiff/fluid integrate yes\n",
+         f"pair_style hypdiff/hydro neighbors 64 gradient {c.get('gradient', 'lesph')} recon yes "
+         f"density {c.get('density', 'number')} cutoff auto 1.4\n", "pair_coeff * *\n",
+         f"variable uinit atom {c['u']}\nset group all d_u v_uinit\n",
+         f"fix diff all hypdiff/diffusion {c['fix']}\n", "compute st all hypdiff/stats\n",
+         "variable ke atom 0.5*mass*(vx*vx+vy*vy+vz*vz)\nvariable ie atom mass*d_u\n",
+         "compute ke all reduce sum v_ke\ncompute ie all reduce sum v_ie\n",
+         "variable etot equal c_ke+c_ie\n",
+         "thermo_style custom step c_st[7] c_st[11] f_diff f_diff[5] v_etot f_fluid\n",
+         "thermo_modify format float %.17e\n", "run 0 post no\n",
+         'print "CASE0 E=$(v_etot:%.17e) umin=$(f_diff[3]:%.17e) umax=$(f_diff[4]:%.17e) '
+         'dtlim=$(f_fluid:%.17e) vmax=$(f_diff[5]:%.17e) hmin=$(c_st[7]:%.17e) '
+         'fallback=$(c_st[11]:%.0f) condmax=$(c_st[12]:%.4e) atoms=$(atoms)"\n',
+         f'fix pr all print {c.get("every", 1)} "TRACE $(step) $(f_diff[3]:%.17e) $(f_diff[4]:%.17e) '
+         '$(v_etot:%.17e) $(dt:%.17e) $(time:%.17e)" screen yes\n',
+         f"variable done equal time>={c['tend']!r}\n",
+         "fix halt all halt 1 v_done > 0.5 error continue\n",
+         "thermo_style custom step f_diff[3] f_diff[4]\nthermo 0\n",
+         f"run {c.get('nmax', 100000)} post no\n",
+         'print "CASE1 E=$(v_etot:%.17e) umin=$(f_diff[3]:%.17e) umax=$(f_diff[4]:%.17e) '
+         'dtlim=$(f_fluid:%.17e) dt=$(dt:%.17e) steps=$(step) time=$(time:%.17e)"\n']
+    return "".join(s)
+
+
 def make_input(c):
     """the LAMMPS input of case c (a dict, see CASES)"""
+    if c.get("hydro"):
+        return make_hydro_input(c)
     s = [HEAD, c["geometry"], "neighbor 0.0 bin\n", "fix fluid all hypdiff/fluid static yes\n"]
     if c.get("bfield"):
         s.append("fix Bfield all property/atom d2_B 3 ghost yes\n")
-    s.append(f"pair_style hypdiff neighbors 64 gradient {c.get('gradient', 'lesph')}\n")
+    s.append(f"pair_style hypdiff neighbors 64 gradient {c.get('gradient', 'lesph')}"
+             f"{c.get('pair_extra', '')}\n")
     s.append("pair_coeff * *\n")
     s.append(c.get("pre", ""))
     s.append(f"variable uinit atom {c['u']}\nset group all d_u v_uinit\n")
@@ -267,6 +299,54 @@ CASES.append(base(
     fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes dtreset yes",
     timestep=ts_dtreset(64)))
 
+# 7 with the dilute side's own mistakes made visible: each of the three defaults that the
+# positivity needs, switched back (expected failures; doc/fix_hypdiff_diffusion.rst, the table)
+BOTH = dict(tau=0.01, ext_tol=EXT_TOL_ROUGH, group="diffusion (step)", expect_fail=True,
+            geometry=TWO + f"mass 2 {1e-3 / N**3!r}\n", u="1.0e-3+(1.0e3-1.0e-3)*(x>=0.5)")
+BOTH_FIX = "kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes dtreset yes"
+CASES.append(base(name="7 both, dtensor mean", what="as '7 both' with dtensor mean: expected u < 0",
+                  fix=BOTH_FIX + " dtensor mean", timestep=ts_dtreset(64), **BOTH))
+CASES.append(base(name="7 both, pair_density own",
+                  what="as '7 both' with pair_density own: expected u < 0",
+                  fix=BOTH_FIX + " pair_density own", timestep=ts_dtreset(64), **BOTH))
+CASES.append(base(name="7 both, density mass",
+                  what="as '7 both' with pair_style hypdiff density mass (the mass sum): expected u < 0",
+                  fix=BOTH_FIX, timestep=ts_dtreset(64), pair_extra=" density mass", **BOTH))
+for dten in ("mean",):
+    CASES.append(base(
+        name=f"4w kappa 1e-5..1e5, tau=1e-3, dtensor {dten}", tau=1e-3, ext_tol=None, group="wave",
+        expect_fail=True,
+        what="as the 4w rows with dtensor mean, the paper's literal pair average (D_i + D_j)/2: "
+             "expected growth",
+        u="1000.0+0.5*sin(2.0*PI*y)*sin(2.0*PI*z)", vars=KVAR,
+        fix=f"kappa_par v_kap tau 1e-3 align isotropic recon yes dtensor {dten} dtreset yes",
+        thermo0="c_kmax", print0=" kmax=$(c_kmax:%.17e)", every=5,
+        timestep=ts_dtreset(600), amp_ref=(1000.0, 0.5, 1e-3, "kappa_decades")))
+
+# H. the extreme contacts with the hydro on (moving particles, pair_style hypdiff/hydro, recon,
+# conduction on the gas's u with the fluid's adaptive step); E = kinetic + thermal, conserved to
+# the time integration's accuracy (not round-off): |E - E0|/E0 <= H_E_TOL; u must stay > 0
+H_E_TOL = 1e-3
+HYDRO = dict(hydro=True, ext_tol=None, e_tol=H_E_TOL, group="hydro", tau=0.01,
+             geometry=TWO + f"mass 2 {1e-3 / N**3!r}\n",
+             fix="kappa_par 0.01 tau 0.01 align isotropic recon yes")
+for grad in ("lesph", "sph"):
+    CASES.append(base(
+        name=f"H1 isobaric contact rho 1e3 / T 1e3, hydro, {grad}",
+        what="x < 1/2: m = 1, u = 1e-3; above: m = 1e-3, u = 1 (pressure equilibrium), hydro + "
+             f"isotropic conduction kappa = tau = 0.01, gradient {grad}, density number, to t = 0.5",
+        gradient=grad, u="1.0e-3+(1.0-1.0e-3)*(x>=0.5)", tend=0.5, **HYDRO))
+    CASES.append(base(
+        name=f"H2 cold dense / hot dilute rho 1e3 / T 1e6, hydro, {grad}",
+        what="x < 1/2: m = 1, u = 1e-3; above: m = 1e-3, u = 1e3 (pressure ratio 1e3: a strong "
+             f"shock into the cold gas), hydro + conduction, gradient {grad}, density number, to "
+             "t = 0.06 (~2 sound crossings of the hot gas)",
+        gradient=grad, u="1.0e-3+(1.0e3-1.0e-3)*(x>=0.5)", tend=0.06, **HYDRO))
+CASES.append(base(
+    name="H1 isobaric contact, hydro, lesph, density mass", expect_fail=True,
+    what="as H1 lesph with density mass (the hydro's default mass sum): expected u < 0",
+    u="1.0e-3+(1.0-1.0e-3)*(x>=0.5)", tend=0.5, density="mass", **HYDRO))
+
 # 8. particles nearly on top of each other (1e-6 of the spacing)
 D = 1e-6 / N
 CASES.append(base(
@@ -307,6 +387,17 @@ CASES.append(base(
             "(x-0.5)/(sqrt((x-0.5)^2+(y-0.5)^2)+1.0e-30)", "0.0"],
     fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align field B recon yes dtreset yes",
     timestep=ts_dtreset(10000)))
+
+# 10b. 1e5 steps (issue 11 §2), the same scene (about 2 min; --skip-long leaves it out)
+CASES.append(base(
+    name="10 long run 1e5 steps", tau=0.01, every=100, long=True,
+    what="as '10 long run 1e4 steps' for 100000 steps (t = 4.6e3 = 7e4 tau)",
+    geometry=glass(8),
+    u=pulse(0.75, 0.5, 0.5, 0.1, 10.0, 2.0) + "+0.1*random(0.0,1.0,4321)",
+    bfield=["-(y-0.5)/(sqrt((x-0.5)^2+(y-0.5)^2)+1.0e-30)",
+            "(x-0.5)/(sqrt((x-0.5)^2+(y-0.5)^2)+1.0e-30)", "0.0"],
+    fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align field B recon yes dtreset yes",
+    timestep=ts_dtreset(100000)))
 
 # 11. explicit parabolic mode: stable courant_parabolic and a too large one
 CASES.append(base(
@@ -564,6 +655,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp"))
     ap.add_argument("--only", default="", help="comma-separated case-name prefixes")
+    ap.add_argument("--skip-long", action="store_true", help="leave out the 1e5-step run (ctest)")
     a = ap.parse_args()
     lmp = os.path.abspath(a.lmp)
     os.makedirs(OUT, exist_ok=True)
@@ -582,6 +674,8 @@ def main():
         cases.sort(key=lambda c: 0 if c["name"] in refs else 1)
     else:
         cases = sorted(CASES, key=lambda c: 0 if c["name"] == "1 parabolic ref" else 1)
+    if a.skip_long:
+        cases = [c for c in cases if not c.get("long")]
     t_all = time.time()
     results = {}
     for c in cases:
