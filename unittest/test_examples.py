@@ -9,8 +9,9 @@ L1 at N), perpendicular leak reduced by reconstruction, and energy conservation 
 Then the Sod shock tube (nx = 32, 64) and the SPMHD examples at their smallest sizes (~25 s on one
 core): the Alfven wave (aligned nx = 16, 32 and rotated nx = 16: L1 of B_perp, convergence, energy
 drift), the field loop on the lattice (exact transport without cleaning; what cleaning costs) and
-the Orszag-Tang vortex to t = 0.5 (the divergence error, lower with cleaning). Last the MTI at
-nx 8 (LESPH + recon against SPH, ~1 min).
+the Orszag-Tang vortex to t = 0.5 (the divergence error, lower with cleaning). Then the MTI at
+nx 8 (LESPH + recon against SPH, ~1 min), last the thermal mode with hydro + conduction (decay rate
+against its dispersion relation, three methods, ~5 s).
 """
 import os
 import subprocess
@@ -133,6 +134,25 @@ def mti(lmp, ex):
     print(f"MTI checks: {time.monotonic() - t0:.1f} s")
 
 
+def thermal_mode(lmp, ex):
+    """The linear thermal (entropy) mode with hydro + conduction (examples/thermal_mode, issue 12 §2) at
+    nlambda 64 (4096 particles), D/(h c_s) = 10, 0.3 e-folds, one run per method (~5 s in all): the
+    fitted entropy rate against the run's own closure's exact rate (tools/thermal/thermal_mode.py)."""
+    t0 = time.monotonic()
+    folder = os.path.join(ex, "thermal_mode")
+    sys.path.insert(0, folder)
+    from fit_mode import analyse
+    # measured: parabolic -0.0014, rkl2 (5 stages) -0.0084, hyperbolic speed sound 1 +0.0087
+    for method, tol in (("parabolic", 0.01), ("rkl2", 0.025), ("hyperbolic", 0.025)):
+        out = tempfile.mkdtemp(prefix="hypdiff_tm_")
+        r = run(lmp, folder, "in.thermal_mode", Dhat=10, nlambda=64, method=method, efolds=0.3, out=out, tag="t")
+        fit, _ = analyse(os.path.join(out, "t.amp"))
+        check(abs(fit["err_own"]) < tol, f"thermal mode D=10 {method}: entropy rate {fit['sigma_fit']:.5g} vs exact "
+              f"{fit['sigma_own']:.5g} (error {fit['err_own']:+.4f}, |.| < {tol})")
+        check(abs(r["energy_drift"]) < 1e-6, f"thermal mode D=10 {method}: energy drift {r['energy_drift']:.2e} below 1e-6")
+    print(f"thermal mode checks: {time.monotonic() - t0:.1f} s")
+
+
 def main():
     lmp, ex = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     slab = os.path.join(ex, "slab")
@@ -180,6 +200,7 @@ def main():
     check(l1[64] < 0.75 * l1[32], f"sod converges: L1(64) {l1[64]:.4g} < 0.75 L1(32)")
     mhd(lmp, ex)
     mti(lmp, ex)
+    thermal_mode(lmp, ex)
     if failures:
         print(f"{len(failures)} check(s) failed")
         return 1
