@@ -11,12 +11,12 @@ set -euo pipefail
 NAME=bench_diffusion
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/bench_common.sh"
 
-VARIANTS="lesph_recon:lesph:yes:hyperbolic sph_recon:sph:yes:hyperbolic lesph:lesph:no:hyperbolic sph:sph:no:hyperbolic parabolic_lesph:lesph:no:parabolic"
+VARIANTS="lesph_recon:lesph:yes:hyperbolic lesph_recon_compact:lesph:yes:hyperbolic:compact sph_recon:sph:yes:hyperbolic lesph:lesph:no:hyperbolic sph:sph:no:hyperbolic parabolic_lesph:lesph:no:parabolic"
 LOAD_BEFORE="$(cut -d' ' -f1-3 /proc/loadavg)"
 for np in $RANKS; do
   for v in $VARIANTS; do
-    IFS=: read -r name grad recon mode <<< "$v"
-    run "$name" "$np" "$NSTEPS" hypdiff_diffusion.in -var data "$GLASS" -var grad "$grad" -var recon "$recon" -var mode "$mode"
+    IFS=: read -r name grad recon mode pairs <<< "$v"
+    run "$name" "$np" "$NSTEPS" hypdiff_diffusion.in -var data "$GLASS" -var grad "$grad" -var recon "$recon" -var mode "$mode" -var pairs "${pairs:-auto}"
   done
   run heatconduction "$np" "$((NSTEPS * HC_FACTOR))" sph_heatconduction.in -var data "$WORK/glass_sph.data" -var H "$H"
 done

@@ -88,6 +88,38 @@ INSTANTIATE_TEST_SUITE_P(
                       ConservationCase{"par_sph_dissipation", "sph", "mode parabolic alpha 0.5 recon yes"}),
     [](const auto &info) { return std::string(info.param.name); });
 
+// pairs full | compact: two layouts of the pair list, the same numbers to the bit (static runs,
+// and a moving gas where auto picks compact)
+TEST(PairLayouts, FullAndCompactAgreeToTheBit)
+{
+  for (const char *extra : {" recon yes", " recon yes divergence conjugate diss_gradient pair",
+                            " recon yes diss_aligned yes"}) {
+    std::vector<double> u[2];
+    for (int c = 0; c < 2; ++c) {
+      Lmp l;
+      diffusion_scene(l, "lesph", UINIT_SMOOTH, "1", "0.3", "0",
+                      std::string("kappa_par 0.5 tau 1.0 align field B pairs ") + (c ? "compact" : "full") + extra);
+      l.cmds({"timestep $(f_diff)", "run 20 post no"});
+      u[c] = field_u(l);
+    }
+    EXPECT_EQ(max_abs_diff(u[0], u[1]), 0.0) << extra;
+  }
+  std::vector<double> um[3];
+  const char *layouts[] = {"full", "compact", "auto"};
+  for (int c = 0; c < 3; ++c) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "fix fl all hypdiff/fluid integrate yes",
+            "pair_style hypdiff/hydro neighbors 64 recon yes", "pair_coeff * *",
+            "variable u0 atom 1.0+0.5*sin(2*PI*x/10)", "set group all d_u v_u0",
+            "velocity all set 0.02 0.01 0", std::string("fix d all hypdiff/diffusion kappa_par 0.3 tau 0.5 align "
+            "isotropic pairs ") + layouts[c], "run 20 post no"});
+    um[c] = field_u(l);
+  }
+  EXPECT_EQ(max_abs_diff(um[0], um[1]), 0.0);
+  EXPECT_EQ(max_abs_diff(um[0], um[2]), 0.0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Field alignment: a step across the field barely moves; reconstruction cuts the leak
 // ---------------------------------------------------------------------------------------------
@@ -250,6 +282,11 @@ TEST(SuperTimeStepping, RKL2AgainstTheExplicitBaseline)
   EXPECT_LT(e4, 1e-13);
   EXPECT_LT(err2, 0.4 * err_expl);
   EXPECT_LT(err4, 1.2 * err_expl);
+  // within the explicit limit sts rkl2 takes one forward-Euler stage: the explicit run, to the bit
+  double s_half = 0.0;
+  const auto half_rkl2 = run(" sts rkl2 sts_max 10", 0.5, 8, &s_half);
+  EXPECT_EQ(s_half, 1.0);
+  EXPECT_EQ(max_abs_diff(half_rkl2, run("", 0.5, 8)), 0.0);
 }
 
 // a spatially varying kappa (Spitzer-like kappa(u) would be the same mechanism): the step limit
@@ -405,6 +442,12 @@ INSTANTIATE_TEST_SUITE_P(
                                           "fix d all hypdiff/diffusion kappa_par 1 speed sound 1 align isotropic",
                                           "run 0 post no"},
                      "invalid speed"},
+        BadDiffusion{"bad_pairs", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs half"},
+                     "auto, full, compact"},
+        BadDiffusion{"bad_pair_density", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pair_density mean"},
+                     "harmonic, own"},
+        BadDiffusion{"bad_dtensor", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic dtensor harmonic"},
+                     "pair, mean, own"},
         BadDiffusion{"sts_hyperbolic", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 sts rkl2 align isotropic"},
                      "sts rkl2 needs mode parabolic"},
         BadDiffusion{"sts_unknown", {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rk4 align isotropic"},

@@ -33,7 +33,7 @@ using namespace HypDiff;
 static constexpr const char *KEYWORDS =
     "field, kappa_par, kappa_perp, tau, speed, mode, align, bzero, bmin, every, recon, "
     "recon_gradient, dtensor, volume, pair_density, divergence, diss_gradient, alpha, beta, vdiss, "
-    "diss_aligned, gamma, epsilon, courant, courant_parabolic, dtreset, sts, sts_max";
+    "diss_aligned, gamma, epsilon, courant, courant_parabolic, dtreset, sts, sts_max, pairs";
 
 /* ---------------------------------------------------------------------- */
 
@@ -170,6 +170,11 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
     } else if (strcmp(kw, "volume") == 0) {
       need(iarg, 2, kw);
       volume_j = choice(kw, arg[iarg + 1], {"rhoj", "rhoi"}) == 0;
+      iarg += 2;
+    } else if (strcmp(kw, "pairs") == 0) {
+      need(iarg, 2, kw);
+      const int c = choice(kw, arg[iarg + 1], {"auto", "full", "compact"});
+      pair_store = c == 0 ? PairStore::AUTO : (c == 1 ? PairStore::FULL : PairStore::COMPACT);
       iarg += 2;
     } else if (strcmp(kw, "pair_density") == 0) {
       need(iarg, 2, kw);
@@ -518,11 +523,16 @@ void FixHypDiffDiffusion::build_pair_list()
   const int nlocal = atom->nlocal;
   pair_first.assign(nlocal, 0);
   pair_num.assign(nlocal, 0);
+  full_pairs = pair_store == PairStore::FULL ||
+      (pair_store == PairStore::AUTO && fluid->static_particles);
   pairs.clear();
+  pair_j.clear();
+  pair_w.clear();
   double **x = atom->x;
+  auto list_size = [&]() { return static_cast<int>(full_pairs ? pairs.size() : pair_j.size()); };
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
-    pair_first[i] = static_cast<int>(pairs.size());
+    pair_first[i] = list_size();
     if (!(mask[i] & groupbit)) continue;
     const double *Ci = pair->cmat[i];
     const int ncand = pair->interacting_neighbours(i, list, cand_j, groupbit);
@@ -530,24 +540,24 @@ void FixHypDiffDiffusion::build_pair_list()
       const int j = cand_j[k];
       const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
       const double r = std::sqrt(rij.squaredNorm());
-      PairRecord p;
-      p.j = j;
       const double wri = kernel.dw_dr(r, h[i]) / r;
       const double wrj = kernel.dw_dr(r, h[j]) / r;
-      const Vec3 gi = wri * rij, gj = wrj * rij;    // grad_i W(h_i), grad_i W(h_j)
-      // Eq. 8: C_i grad_i W(h_i); Eq. 6: the package's pair gradient (hydro and MHD use the same)
-      const Vec3 gf = pair_gradient(lesph, wri, Ci, 0.0, Ci, rij);
-      const Vec3 gbar = pair_gradient(lesph, 0.5 * wri, Ci, 0.5 * wrj, pair->cmat[j], rij);
-      const double hbar = 0.5 * (h[i] + h[j]);
+      if (!full_pairs) {
+        pair_j.push_back(j);
+        pair_w.push_back(wri);
+        pair_w.push_back(wrj);
+        continue;
+      }
+      PairRecord p;
+      p.j = j;
+      const Vec3 gf = eq8_gradient(wri, Ci, rij);
+      const Vec3 gbar = eq6_gradient(wri, Ci, wrj, pair->cmat[j], rij);
       for (int d = 0; d < 3; ++d) p.rij[d] = rij(d), p.gf[d] = gf(d), p.gbar[d] = gbar(d);
       p.w_r = wri;
-      // Eq. 11 with the LESPH gbar is anti-diffusive for a pair where r_ij.gbar > 0, which
-      // strongly distorted sets produce (random positions, density jumps: tools/stability);
-      // the plain kernel average keeps every pair dissipative
-      p.geom = dissipation_geometry(rij, diss_kernel ? Vec3(0.5 * (gi + gj)) : gbar, hbar, epsilon);
+      p.geom = eq11_geometry(rij, wri, wrj, gbar, 0.5 * (h[i] + h[j]));
       pairs.push_back(p);
     }
-    pair_num[i] = static_cast<int>(pairs.size()) - pair_first[i];
+    pair_num[i] = list_size() - pair_first[i];
   }
   // per-atom masses (local + ghost), so that the pair loops index one array
   const int nall = atom->nlocal + atom->nghost;
@@ -572,11 +582,18 @@ void FixHypDiffDiffusion::ensure_pair_list()
 
 void FixHypDiffDiffusion::pass_a(bool with_flux_target)
 {
+  if (full_pairs) pass_a_pairs<true>(with_flux_target);
+  else pass_a_pairs<false>(with_flux_target);
+}
+
+template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_target)
+{
   const double *u = field();
   const double *ugas = fluid->u();
   const double *rho = fluid->rho();
   const double *h = fluid->h();
   const int *mask = atom->mask;
+  double **x = atom->x;
   const int nlocal = atom->nlocal;
   const double a = effective_alpha();
   const bool need_cs = a > 0.0 && speed_rule != SpeedRule::SIGNAL;
@@ -595,16 +612,22 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
     }
     Vec3 sum_grad = Vec3::Zero(), G = Vec3::Zero();
     const DiffusionTensor Di = tensor_at(i);
-    const PairRecord *p = pairs.data() + pair_first[i];
-    for (int k = 0; k < pair_num[i]; ++k, ++p) {
-      const int j = p->j;
+    const double *Ci = pair->cmat[i];
+    const int kend = pair_first[i] + pair_num[i];
+    for (int k = pair_first[i]; k < kend; ++k) {
+      const int j = FULL ? pairs[k].j : pair_j[k];
       const double du = u[j] - u[i];
       const double Vj = mass[j] / (volume_j ? rho[j] : rho[i]);
-      const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
-      if (need_grad) sum_grad.noalias() += (mass[j] / rho[j] * du * p->w_r) * rij;
+      const double wri = FULL ? pairs[k].w_r : pair_w[2 * k];
+      Vec3 rij;
+      if constexpr (FULL) rij = Vec3(pairs[k].rij[0], pairs[k].rij[1], pairs[k].rij[2]);
+      else rij = Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      if (need_grad) sum_grad.noalias() += (mass[j] / rho[j] * du * wri) * rij;
       if (with_flux_target) {
         const DiffusionTensor Dj = tensor_at(j);
-        const Vec3 gf(p->gf[0], p->gf[1], p->gf[2]);
+        Vec3 gf;
+        if constexpr (FULL) gf = Vec3(pairs[k].gf[0], pairs[k].gf[1], pairs[k].gf[2]);
+        else gf = eq8_gradient(wri, Ci, rij);
         G.noalias() += (Vj * du) * pair_conductivity_apply(Di, Dj, rho[i], rho[j], gf, pair_tensor);
       }
     }
@@ -639,8 +662,16 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target)
 
 void FixHypDiffDiffusion::pass_b()
 {
+  if (full_pairs) pass_b_pairs<true>();
+  else pass_b_pairs<false>();
+}
+
+template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
+{
   const double *u = field();
   const double *rho = fluid->rho();
+  const double *h = fluid->h();
+  double **x = atom->x;
   const int *mask = atom->mask;
   const double *F = flux()[0];    // contiguous: row i at 3 i
   const double *gu = grad_u[0];
@@ -658,18 +689,28 @@ void FixHypDiffDiffusion::pass_b()
     const double ui = u[i], rhoi = rho[i], vi = vd[i], taui = tau[i];
     const DiffusionTensor Di = diss_aligned ? tensor_at(i) : DiffusionTensor();
     double sum = 0.0;
-    const PairRecord *p = pairs.data() + pair_first[i];
-    const PairRecord *const end = p + pair_num[i];
-    for (; p < end; ++p) {
-      const int j = p->j;
+    const double *Ci = pair->cmat[i];
+    const double hi = h[i];
+    const int kend = pair_first[i] + pair_num[i];
+    for (int k = pair_first[i]; k < kend; ++k) {
+      const int j = FULL ? pairs[k].j : pair_j[k];
       const double mj = mass[j];
-      const Vec3 gbar(p->gbar[0], p->gbar[1], p->gbar[2]);
+      Vec3 rij, gbar;
+      if constexpr (FULL) {
+        rij = Vec3(pairs[k].rij[0], pairs[k].rij[1], pairs[k].rij[2]);
+        gbar = Vec3(pairs[k].gbar[0], pairs[k].gbar[1], pairs[k].gbar[2]);
+      } else {
+        rij = Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+        gbar = eq6_gradient(pair_w[2 * k], Ci, pair_w[2 * k + 1], pair->cmat[j], rij);
+      }
       const Vec3 Fj(F[3 * j], F[3 * j + 1], F[3 * j + 2]);
       if (divergence_sum) {
         sum += harmonic_density ? flux_divergence_pair_harmonic(mj, rhoi, rho[j], Fi, Fj, gbar)
                                 : flux_divergence_pair(mj, rhoi, rho[j], Fi, Fj, gbar);
       } else {
-        const Vec3 gf(p->gf[0], p->gf[1], p->gf[2]);
+        Vec3 gf;
+        if constexpr (FULL) gf = Vec3(pairs[k].gf[0], pairs[k].gf[1], pairs[k].gf[2]);
+        else gf = eq8_gradient(pair_w[2 * k], Ci, rij);
         const Vec3 gj(2.0 * gbar - gf);
         sum += harmonic_density
             ? flux_divergence_pair_conjugate_harmonic(mj, rhoi, rho[j], Fi, Fj, gf, gj)
@@ -680,7 +721,6 @@ void FixHypDiffDiffusion::pass_b()
       if (delta == 0.0) continue;
       double jump = delta;
       if (reconstruct) {
-        const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
         const double ai = gui.dot(rij);
         const double bj = gu[3 * j] * rij(0) + gu[3 * j + 1] * rij(1) + gu[3 * j + 2] * rij(2);
         const double phi = pair_limiter(ai, bj);
@@ -694,12 +734,13 @@ void FixHypDiffDiffusion::pass_b()
       }
       double vbar = 0.5 * (vi + vd[j]);
       if (diss_aligned) {
-        const Vec3 rij(p->rij[0], p->rij[1], p->rij[2]);
         const double r2 = rij.squaredNorm();
         vbar = 0.5 * (aligned_dissipation_speed(Di, rij, r2, taui, vi) +
                       aligned_dissipation_speed(tensor_at(j), rij, r2, tau[j], vd[j]));
       }
-      sum += dissipation_pair(mj, 0.5 * (rhoi + rho[j]), a, vbar, jump, p->geom);
+      const double geom = FULL ? pairs[k].geom
+                               : eq11_geometry(rij, pair_w[2 * k], pair_w[2 * k + 1], gbar, 0.5 * (hi + h[j]));
+      sum += dissipation_pair(mj, 0.5 * (rhoi + rho[j]), a, vbar, jump, geom);
     }
     dudt[i] = sum;
   }
@@ -859,14 +900,22 @@ void FixHypDiffDiffusion::rkl2_step()
 {
   const double dt = update->dt;
   const double dt_expl = dt_limit() / sts_factor();
+  const int nlocal = atom->nlocal;
+  double *u = field();
+  const int *mask = atom->mask;
+  if (dt <= dt_expl) {
+    // within the explicit limit one forward-Euler stage is stable and cheaper than RKL2's
+    // minimum of two (the sts rkl2 run is then the explicit one, to the bit)
+    for (int i = 0; i < nlocal; ++i)
+      if (mask[i] & groupbit) u[i] += dt * dudt[i];
+    sts_stages_last = 1;
+    return;
+  }
   const int s = rkl2_stages(dt / dt_expl);
   if (s > sts_max)
     error->all(FLERR, "fix hypdiff/diffusion {} sts rkl2: the step {} needs {} stages, more than sts_max "
                "{} (explicit limit {}; raise sts_max or lower the step)", id, dt, s, sts_max, dt_expl);
   sts_stages_last = s;
-  double *u = field();
-  const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
   sts_y0.assign(u, u + nlocal);
   sts_l0.assign(dudt, dudt + nlocal);
   sts_ym2 = sts_y0;
@@ -1000,5 +1049,7 @@ double FixHypDiffDiffusion::memory_usage()
 {
   return static_cast<double>(nmax) * 16 * sizeof(double) +
       static_cast<double>(pairs.capacity()) * sizeof(PairRecord) +
+      static_cast<double>(pair_j.capacity()) * sizeof(int) +
+      static_cast<double>(pair_w.capacity()) * sizeof(double) +
       static_cast<double>(pair_first.capacity() + pair_num.capacity()) * sizeof(int);
 }

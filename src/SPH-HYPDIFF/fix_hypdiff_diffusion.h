@@ -127,6 +127,13 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   double *dudt = nullptr;       // scratch (local)
 
   // ---- pair list: pairs with r < max(H_i, H_j), both in the group ----
+  // Two layouts (keyword pairs), the same numbers to the bit:
+  //  full: one record per pair and side with its derived geometry (96 bytes: r_ij, the Eq. 8
+  //    and Eq. 6 gradients, the Eq. 11 factor); read sequentially, the fastest for static runs,
+  //    where the list is built once, but ~7 of the 8 KB per particle of a static run;
+  //  compact: j and the two kernel slopes W'(r, h_i)/r, W'(r, h_j)/r (20 bytes); the passes
+  //    recompute the rest from the positions and C_i, C_j by the same expressions (1.5x slower
+  //    per static step, 3.3 KB per particle; as fast as full where the list is rebuilt every step).
   struct PairRecord {
     int j;
     double rij[3];
@@ -135,7 +142,31 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
     double gbar[3];   // Eq. 6 gradient, antisymmetric in i <-> j
     double geom;      // Eq. 11 geometric factor
   };
-  std::vector<PairRecord> pairs;
+  // the pair geometry, one expression each for both layouts (so they agree to the bit)
+  HypDiff::Vec3 eq8_gradient(double wri, const double *Ci, const HypDiff::Vec3 &rij) const
+  {    // Eq. 8: C_i grad_i W(h_i)
+    return HypDiff::pair_gradient(lesph, wri, Ci, 0.0, Ci, rij);
+  }
+  HypDiff::Vec3 eq6_gradient(double wri, const double *Ci, double wrj, const double *Cj,
+                             const HypDiff::Vec3 &rij) const
+  {    // Eq. 6: the package's pair gradient (hydro and MHD use the same), antisymmetric
+    return HypDiff::pair_gradient(lesph, 0.5 * wri, Ci, 0.5 * wrj, Cj, rij);
+  }
+  // Eq. 11 with the LESPH gbar is anti-diffusive for a pair where r_ij.gbar > 0, which strongly
+  // distorted sets produce (random positions, density jumps: tools/stability); the plain kernel
+  // average (diss_gradient kernel, the default) keeps every pair dissipative
+  double eq11_geometry(const HypDiff::Vec3 &rij, double wri, double wrj, const HypDiff::Vec3 &gbar,
+                       double hbar) const
+  {
+    return HypDiff::dissipation_geometry(
+        rij, diss_kernel ? HypDiff::Vec3(0.5 * (wri * rij + wrj * rij)) : gbar, hbar, epsilon);
+  }
+  enum class PairStore { AUTO, FULL, COMPACT };
+  PairStore pair_store = PairStore::AUTO;
+  bool full_pairs = true;          // the layout of the current list (AUTO: full if static)
+  std::vector<PairRecord> pairs;   // full
+  std::vector<int> pair_j;         // compact
+  std::vector<double> pair_w;      // compact: 2 per pair, w_r(h_i), w_r(h_j)
   std::vector<int> cand_j;        // scratch: the interacting neighbours of one atom
   std::vector<int> pair_first, pair_num;
   std::vector<double> pmass;      // masses of local + ghost atoms, with the pair list
@@ -164,6 +195,8 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   void ensure_pair_list();
   void pass_a(bool with_flux_target);
   void pass_b();
+  template <bool FULL> void pass_a_pairs(bool with_flux_target);
+  template <bool FULL> void pass_b_pairs();
   void kick(double dt_kick);
   double *field() const;
   double **flux() const;
