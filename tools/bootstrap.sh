@@ -6,8 +6,9 @@
 #   bash tools/bootstrap.sh build     # set-up and build only
 #   bash tools/bootstrap.sh asan      # ASan+UBSan build of the package's sources and tests only
 #                                     # (-DSPH_HYPDIFF_SANITIZE=ON, in build-asan/), then ctest there
-#                                     # (CTEST_ARGS, default: -E examples_diffusion, the ~3 min
-#                                     # example regression; CTEST_ARGS= runs every test)
+#                                     # (CTEST_ARGS, default: -E 'examples_diffusion|stability_suite',
+#                                     # the example regression and the stability suite, ~3 and ~2 min
+#                                     # in Release, > 15 min each under ASan; CTEST_ARGS= runs every test)
 #
 # Environment: BUILD_DIR (default build), JOBS (default nproc), LAMMPS_SOURCE_DIR (your own LAMMPS
 # checkout instead of the fetched Debian trixie source), SPH_HYPDIFF_CACHE (source tarball cache).
@@ -60,6 +61,6 @@ case "$job" in
     # ctest sets ASAN_OPTIONS/UBSAN_OPTIONS per test; the same for a hand-run build-asan/lmp:
     echo "bootstrap: run build-asan/lmp by hand with ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
     # shellcheck disable=SC2086
-    ctest --test-dir "$BUILD_DIR" --output-on-failure ${CTEST_ARGS--E examples_diffusion} ;;
+    ctest --test-dir "$BUILD_DIR" --output-on-failure ${CTEST_ARGS--E examples_diffusion|stability_suite} ;;
   *) echo "usage: tools/bootstrap.sh [build|example|test|asan]" >&2; exit 2 ;;
 esac

@@ -652,7 +652,10 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
   }
   HypDiffUtil::error_if_bad_atom(lmp, badcs, badu, "fix hypdiff/diffusion",
                                  "needs u > 0 for the sound speed of the Eq. 12 dissipation speed "
-                                 "(vdiss min or sound), has u =");
+                                 "(vdiss min or sound), has u =",
+                                 pair->density_number ? ""
+                                     : " (if per-atom masses make a density contrast: pair_style "
+                                       "density number keeps every particle's volume, see its doc)");
   dt_limit_local = dtmin;
 }
 

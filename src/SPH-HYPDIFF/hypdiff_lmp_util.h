@@ -19,9 +19,9 @@ namespace HypDiffUtil {
 
   // Collective. Every rank passes the id of the first bad atom it owns (0 if none) and the value
   // that made it bad. If any rank found one, all ranks stop with an error naming the smallest such
-  // atom id and its value: "<what>: atom <id> <detail> <value>".
+  // atom id and its value: "<what>: atom <id> <detail> <value><hint>".
   inline void error_if_bad_atom(LAMMPS *lmp, tagint bad, double value, const std::string &what,
-                                const std::string &detail)
+                                const std::string &detail, const std::string &hint = "")
   {
     const tagint none = MAXTAGINT;
     tagint mine = bad > 0 ? bad : none, first;
@@ -29,7 +29,7 @@ namespace HypDiffUtil {
     if (first == none) return;
     double v = (mine == first) ? value : 0.0, vall;
     MPI_Allreduce(&v, &vall, 1, MPI_DOUBLE, MPI_SUM, lmp->world);
-    lmp->error->all(FLERR, "{}: atom {} {} {}", what, first, detail, vall);
+    lmp->error->all(FLERR, "{}: atom {} {} {}{}", what, first, detail, vall, hint);
   }
 
   // The active pair hypdiff engine (pair_style hypdiff or a derived style), also as the one

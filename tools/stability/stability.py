@@ -376,28 +376,19 @@ CASES.append(base(
     fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes courant 0.1 dtreset yes",
     timestep=ts_dtreset(192)))
 
-# 10. long run (>= 1e4 steps), 512 particles, toroidal field, noisy data
-CASES.append(base(
-    name="10 long run 1e4 steps", tau=0.01, every=10,
-    what="512 particles, u = 10 + 2 pulse(0.75,0.5,0.5) + 0.1 noise, b = phi-hat about the box "
-         "axis, kappa = tau = 0.01, dtreset, 10000 steps",
-    geometry=glass(8),
-    u=pulse(0.75, 0.5, 0.5, 0.1, 10.0, 2.0) + "+0.1*random(0.0,1.0,4321)",
-    bfield=["-(y-0.5)/(sqrt((x-0.5)^2+(y-0.5)^2)+1.0e-30)",
-            "(x-0.5)/(sqrt((x-0.5)^2+(y-0.5)^2)+1.0e-30)", "0.0"],
-    fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align field B recon yes dtreset yes",
-    timestep=ts_dtreset(10000)))
-
-# 10b. 1e5 steps (issue 11 §2), the same scene (about 2 min; --skip-long leaves it out)
-CASES.append(base(
-    name="10 long run 1e5 steps", tau=0.01, every=100, long=True,
-    what="as '10 long run 1e4 steps' for 100000 steps (t = 4.6e3 = 7e4 tau)",
-    geometry=glass(8),
-    u=pulse(0.75, 0.5, 0.5, 0.1, 10.0, 2.0) + "+0.1*random(0.0,1.0,4321)",
-    bfield=["-(y-0.5)/(sqrt((x-0.5)^2+(y-0.5)^2)+1.0e-30)",
-            "(x-0.5)/(sqrt((x-0.5)^2+(y-0.5)^2)+1.0e-30)", "0.0"],
-    fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align field B recon yes dtreset yes",
-    timestep=ts_dtreset(100000)))
+# 10. long runs (1e4 steps; 1e5, issue 11 §2, about 2 min, left out by --skip-long), 512
+# particles, toroidal field, noisy data
+for nsteps, every in ((10000, 10), (100000, 100)):
+    CASES.append(base(
+        name=f"10 long run 1e{len(str(nsteps)) - 1} steps", tau=0.01, every=every, long=nsteps > 10000,
+        what="512 particles, u = 10 + 2 pulse(0.75,0.5,0.5) + 0.1 noise, b = phi-hat about the box "
+             f"axis, kappa = tau = 0.01, dtreset, {nsteps} steps",
+        geometry=glass(8),
+        u=pulse(0.75, 0.5, 0.5, 0.1, 10.0, 2.0) + "+0.1*random(0.0,1.0,4321)",
+        bfield=["-(y-0.5)/(sqrt((x-0.5)^2+(y-0.5)^2)+1.0e-30)",
+                "(x-0.5)/(sqrt((x-0.5)^2+(y-0.5)^2)+1.0e-30)", "0.0"],
+        fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align field B recon yes dtreset yes",
+        timestep=ts_dtreset(nsteps)))
 
 # 11. explicit parabolic mode: stable courant_parabolic and a too large one
 CASES.append(base(
