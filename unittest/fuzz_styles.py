@@ -228,7 +228,7 @@ DIFFUSION = {
     "recon_gradient": K("enum", ["lesph", "sph"]),
     "dtensor": K("enum", ["pair", "mean", "own"]),
     "pair_density": K("enum", ["harmonic", "own"]),
-    "pairs": K("enum", ["auto", "full", "compact"]),
+    "pairs": K("enum", ["auto", "full", "compact", "shared"]),
     "volume": K("enum", ["rhoj", "rhoi"]),
     "divergence": K("enum", ["sum", "conjugate"]),
     "diss_gradient": K("enum", ["kernel", "pair"]),

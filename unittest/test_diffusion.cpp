@@ -162,6 +162,42 @@ TEST(PairTerms, AntisymmetricFromBothSides)
   }
 }
 
+// the pair terms with reciprocal densities (the pair loops' form) agree with the reference forms
+TEST(DiffusionPair, PairTermsReciprocal)
+{
+  const Vec3 Fi(0.4, -1.3, 0.2), Fj(-0.7, 0.5, 1.1), gbar(0.11, -0.07, 0.31), gi(0.2, 0.1, -0.3), gj(-0.05, 0.4, 0.2);
+  for (const double rhoj : {1.0, 0.37, 2.9e3}) {
+    const double rhoi = 1.3, mj = 0.8;
+    const PairDensities d = pair_densities(rhoi, rhoj, 1.0 / rhoi, 1.0 / rhoj);
+    auto close = [](double a, double b) { EXPECT_NEAR(a, b, 2e-15 * (std::fabs(b) + 1e-300)) << a << " " << b; };
+    close(flux_divergence_pair(mj, d, Fi, Fj, gbar), flux_divergence_pair(mj, rhoi, rhoj, Fi, Fj, gbar));
+    close(flux_divergence_pair_harmonic(mj, d, Fi, Fj, gbar),
+          flux_divergence_pair_harmonic(mj, rhoi, rhoj, Fi, Fj, gbar));
+    close(flux_divergence_pair_conjugate(mj, d, Fi, Fj, gi, gj),
+          flux_divergence_pair_conjugate(mj, rhoi, rhoj, Fi, Fj, gi, gj));
+    close(flux_divergence_pair_conjugate_harmonic(mj, d, Fi, Fj, gi, gj),
+          flux_divergence_pair_conjugate_harmonic(mj, rhoi, rhoj, Fi, Fj, gi, gj));
+    close(dissipation_pair(mj, d, 0.9, 1.7, -0.03, -0.4), dissipation_pair(mj, 0.5 * (rhoi + rhoj), 0.9, 1.7, -0.03, -0.4));
+  }
+}
+
+// the half pair list evaluates both sides at once: the same numbers as two one-sided calls
+TEST(DiffusionTensor, PairConductivityBothSides)
+{
+  const Vec3 gi(0.3, -1.1, 0.7), gj(-0.2, 0.9, -0.75);
+  const DiffusionTensor Dx = aligned_tensor(Vec3::UnitX(), 2.0, 0.1, 0.0, ZeroFieldRule::NONE);
+  const DiffusionTensor Dy = aligned_tensor(Vec3(1.0, 1.0, 0.3), 0.5, 0.02, 0.0, ZeroFieldRule::NONE);
+  const DiffusionTensor none = aligned_tensor(Vec3::Zero(), 2.0, 0.0, 0.0, ZeroFieldRule::NONE);
+  for (PairTensorRule rule : {PairTensorRule::HARMONIC, PairTensorRule::MEAN, PairTensorRule::OWN}) {
+    for (const auto &Dj : {Dy, none}) {
+      Vec3 a, b;
+      pair_conductivity_apply_both(Dx, Dj, 0.7, 3.1, gi, gj, rule, a, b);
+      EXPECT_EQ(a, pair_conductivity_apply(Dx, Dj, 0.7, 3.1, gi, rule));
+      EXPECT_EQ(b, pair_conductivity_apply(Dj, Dx, 3.1, 0.7, gj, rule));
+    }
+  }
+}
+
 // dtensor pair: the series conductance of the pair (harmonic mean of K = rho k)
 TEST(DiffusionTensor, HarmonicPairConductivity)
 {

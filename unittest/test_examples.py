@@ -119,7 +119,16 @@ def mti(lmp, ex):
     res = {}
     for gradient, recon in (("lesph", "yes"), ("sph", "no"), ("sph", "yes")):
         out = tempfile.mkdtemp(prefix="hypdiff_mti_")
-        r = run(lmp, folder, "in.mti", tend=0.6, gradient=gradient, recon=recon, out=out, tag="t")
+        extra = {"restart": 200} if gradient == "lesph" else {}
+        r = run(lmp, folder, "in.mti", tend=0.6, gradient=gradient, recon=recon, out=out, tag="t", **extra)
+        if extra:
+            # a long run continues from its restart (step 200 of ~350) to the same state, to the
+            # h solve's tolerance (htol 1e-6: h is not in the restart, its Newton start differs)
+            rr = run(lmp, folder, "in.mti", tend=0.6, gradient=gradient, recon=recon, out=out, tag="t", resume="a")
+            for k in ("ekin_band", "bz2", "dTband"):
+                check(abs(rr[k] - r[k]) <= 1e-3 * abs(r[k]),
+                      f"mti nx=8 resumed from its restart: {k} {rr[k]:.5g} vs {r[k]:.5g} (1e-3)")
+            check(rr["steps"] == r["steps"], f"mti nx=8 resumed: {rr['steps']:.0f} steps as the run's {r['steps']:.0f}")
         d = load(os.path.join(out, "t.hist"))
         res[gradient + recon] = (d[-1, 2] / d[0, 2], d[-1, 4])
         print(f"mti nx=8 {gradient} recon {recon}: E_kin(0.6 t_b)/E_kin(0) {res[gradient + recon][0]:.3f}, "

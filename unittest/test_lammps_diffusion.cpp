@@ -104,20 +104,28 @@ TEST(PairLayouts, FullAndCompactAgreeToTheBit)
     }
     EXPECT_EQ(max_abs_diff(u[0], u[1]), 0.0) << extra;
   }
-  std::vector<double> um[3];
-  const char *layouts[] = {"full", "compact", "auto"};
-  for (int c = 0; c < 3; ++c) {
-    Lmp l;
-    read_glass(l);
-    l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "fix fl all hypdiff/fluid integrate yes",
-            "pair_style hypdiff/hydro neighbors 64 recon yes", "pair_coeff * *",
-            "variable u0 atom 1.0+0.5*sin(2*PI*x/10)", "set group all d_u v_u0",
-            "velocity all set 0.02 0.01 0", std::string("fix d all hypdiff/diffusion kappa_par 0.3 tau 0.5 align "
-            "isotropic pairs ") + layouts[c], "run 20 post no"});
-    um[c] = field_u(l);
+  // a moving gas: full and compact (the fix's own half list) to the bit; shared and auto (the
+  // hydro's pairs, newton on, side j of a ghost pair reverse-communicated) the same sums in
+  // another order: to round-off. The channel on a subgroup: the shared list has every atom.
+  for (const char *grp : {"all", "lower"}) {
+    std::vector<double> um[4];
+    const char *layouts[] = {"full", "compact", "shared", "auto"};
+    for (int c = 0; c < 4; ++c) {
+      Lmp l;
+      read_glass(l);
+      l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "region lower block INF INF INF INF INF 6",
+              "group lower region lower", "fix fl all hypdiff/fluid integrate yes",
+              "pair_style hypdiff/hydro neighbors 64 recon yes", "pair_coeff * *",
+              "variable u0 atom 1.0+0.5*sin(2*PI*x/10)", "set group all d_u v_u0",
+              "velocity all set 0.02 0.01 0", std::string("fix d ") + grp + " hypdiff/diffusion kappa_par 0.3 tau 0.5 align "
+              "isotropic pairs " + layouts[c], "run 20 post no"});
+      um[c] = field_u(l);
+    }
+    EXPECT_EQ(max_abs_diff(um[0], um[1]), 0.0) << grp;
+    EXPECT_EQ(max_abs_diff(um[2], um[3]), 0.0) << grp;
+    EXPECT_LT(max_abs_diff(um[0], um[2]), 1e-13) << grp;
+    EXPECT_GT(max_abs_diff(um[0], um[2]), 0.0) << grp << ": the shared list is not in use";
   }
-  EXPECT_EQ(max_abs_diff(um[0], um[1]), 0.0);
-  EXPECT_EQ(max_abs_diff(um[0], um[2]), 0.0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -443,7 +451,10 @@ INSTANTIATE_TEST_SUITE_P(
                                           "run 0 post no"},
                      "invalid speed"},
         BadDiffusion{"bad_pairs", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs half"},
-                     "auto, full, compact"},
+                     "auto, full, compact, shared"},
+        BadDiffusion{"pairs_shared_no_hydro", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs shared",
+                                               "run 0 post no"},
+                     "pairs shared: pair_style hypdiff has no force pass"},
         BadDiffusion{"bad_pair_density", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pair_density mean"},
                      "harmonic, own"},
         BadDiffusion{"bad_dtensor", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic dtensor harmonic"},

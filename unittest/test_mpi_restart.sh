@@ -68,6 +68,9 @@ ranks_and_restart diffusion d 1e-12
 # pair_style hypdiff/hydro + KDK with adaptive step; 30 dynamic steps amplify the
 # summation-order round-off of the ranks
 ranks_and_restart hydro h 1e-10
+# hydro + a conduction channel on a subgroup, summing over the hydro's pairs (pairs auto = shared:
+# ghost sides reverse-communicated); the channel's flux restored on restart
+ranks_and_restart hydro_cond c 1e-10
 # pair_style hypdiff/hydro mhd yes: B and psi evolved by the fluid's registry, restored on restart
 ranks_and_restart mhd m 1e-10
 # cutoff auto growing during a run (a blast): the growth happens, at the same steps on every

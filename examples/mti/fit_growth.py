@@ -16,8 +16,11 @@ import numpy as np
 
 def load(path):
     d = np.loadtxt(path, comments="#", ndmin=2)
-    # fix print writes the first line twice at a run's start; keep strictly increasing time
-    keep = np.concatenate(([True], np.diff(d[:, 1]) > 0))
+    # fix print writes the first line twice at a run's start, and a resumed run (-var resume)
+    # appends rows from its restart on, which repeat times already there: keep each row whose
+    # time is beyond every earlier row's
+    t = d[:, 1]
+    keep = np.concatenate(([True], t[1:] > np.maximum.accumulate(t)[:-1]))
     return d[keep]
 
 

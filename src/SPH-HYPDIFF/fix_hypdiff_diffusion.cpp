@@ -22,6 +22,7 @@
 #include "update.h"
 #include "variable.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -46,6 +47,7 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
   extscalar = 0;
   extvector = 0;
   comm_forward = 7;
+  comm_reverse = 7;
   bfield_name = "B";
 
   auto need = [&](int iarg, int n, const char *kw) {
@@ -173,8 +175,11 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
       iarg += 2;
     } else if (strcmp(kw, "pairs") == 0) {
       need(iarg, 2, kw);
-      const int c = choice(kw, arg[iarg + 1], {"auto", "full", "compact"});
-      pair_store = c == 0 ? PairStore::AUTO : (c == 1 ? PairStore::FULL : PairStore::COMPACT);
+      const int c = choice(kw, arg[iarg + 1], {"auto", "full", "compact", "shared"});
+      pair_store = c == 0 ? PairStore::AUTO
+          : c == 1        ? PairStore::FULL
+          : c == 2        ? PairStore::COMPACT
+                          : PairStore::SHARED;
       iarg += 2;
     } else if (strcmp(kw, "pair_density") == 0) {
       need(iarg, 2, kw);
@@ -345,6 +350,15 @@ void FixHypDiffDiffusion::init()
   // gradient needs C_i computed although the operators do not use it
   if (lesph) pair->ghost_cmat_requested = true;
   if (reconstructs() && recon_lesph) pair->correction_requested = true;
+  if (pair_store == PairStore::SHARED && !pair->provides_shared_pairs())
+    error->all(FLERR, "fix hypdiff/diffusion {} pairs shared: pair_style {} has no force pass whose "
+               "pairs the fix could share (use pairs auto, full or compact; shared needs "
+               "hypdiff/hydro)", id, force->pair_style);
+  if (pair_store == PairStore::SHARED && fluid->static_particles)
+    error->all(FLERR, "fix hypdiff/diffusion {} pairs shared: the particles are static (fix "
+               "hypdiff/fluid static yes) and the hydro's pairs are not computed; use pairs auto, "
+               "full or compact", id);
+  if (want_shared_pairs()) pair->share_pairs_requested = true;
 
   int flag, cols;
   // the flux's fix property/atom may have been deleted (unfix) since the last run
@@ -510,12 +524,34 @@ void FixHypDiffDiffusion::build_tensors()
 }
 
 /* ----------------------------------------------------------------------
-   the list of interacting pairs (r < max(H_i, H_j), j in the group) with their geometry:
-   built once per geometry evaluation of the engine in static runs, every step otherwise
+   the half list of interacting pairs (r < max(H_i, H_j), both in the group; local j only when
+   j > i) with their geometry: built once per geometry evaluation of the engine in static runs,
+   every step otherwise
 ------------------------------------------------------------------------- */
+
+bool FixHypDiffDiffusion::want_shared_pairs() const
+{
+  if (!pair || !fluid || !pair->provides_shared_pairs() || fluid->static_particles) return false;
+  return pair_store == PairStore::SHARED || pair_store == PairStore::AUTO;
+}
 
 void FixHypDiffDiffusion::build_pair_list()
 {
+  shared_list = want_shared_pairs();
+  if (shared_list) {
+    const PairHypDiff::SharedPairs &sp = pair->shared_pairs;
+    if (sp.step != update->ntimestep || static_cast<int>(sp.first.size()) != atom->nlocal)
+      error->all(FLERR, "fix hypdiff/diffusion {}: the pair style's shared pairs are not of this step "
+                 "(pairs shared; step {} vs {})", id, sp.step, update->ntimestep);
+    full_pairs = false;
+    list_first = sp.first.data(), list_num = sp.num.data(), list_j = sp.j.data(), list_w = sp.w.data();
+    const int nall = atom->nlocal + atom->nghost;
+    pmass.resize(nall);
+    for (int i = 0; i < nall; ++i) pmass[i] = pair->mass_of(i);
+    pairs_geometry = pair->geometry_evaluations;
+    pairs_step = update->ntimestep;
+    return;
+  }
   const double *h = fluid->h();
   const int *mask = atom->mask;
   NeighList *list = pair->neighbor_list();
@@ -525,39 +561,62 @@ void FixHypDiffDiffusion::build_pair_list()
   pair_num.assign(nlocal, 0);
   full_pairs = pair_store == PairStore::FULL ||
       (pair_store == PairStore::AUTO && fluid->static_particles);
-  pairs.clear();
   pair_j.clear();
   pair_w.clear();
+  // room for the half list at once (a doubling vector holds up to twice its data, and its copy
+  // while it grows): about half the pairs inside the particles' own supports, plus a margin
+  {
+    double own = 0.0;
+    for (int i = 0; i < nlocal; ++i) own += pair->ncount[i];
+    const size_t estimate = static_cast<size_t>(0.6 * own) + nlocal;
+    if (pair_j.capacity() < estimate) {
+      pair_j.reserve(estimate);
+      pair_w.reserve(2 * estimate);
+    }
+  }
   double **x = atom->x;
-  auto list_size = [&]() { return static_cast<int>(full_pairs ? pairs.size() : pair_j.size()); };
+  // j and the two slopes first (20 bytes a pair, grown as found); the full records are then
+  // allocated at their exact size: growing them as found would make the peak memory up to 3x
+  // the list's (a doubling vector and its copy)
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
-    pair_first[i] = list_size();
+    pair_first[i] = static_cast<int>(pair_j.size());
     if (!(mask[i] & groupbit)) continue;
-    const double *Ci = pair->cmat[i];
     const int ncand = pair->interacting_neighbours(i, list, cand_j, groupbit);
     for (int k = 0; k < ncand; ++k) {
       const int j = cand_j[k];
-      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-      const double r = std::sqrt(rij.squaredNorm());
-      const double wri = kernel.dw_dr(r, h[i]) / r;
-      const double wrj = kernel.dw_dr(r, h[j]) / r;
-      if (!full_pairs) {
-        pair_j.push_back(j);
-        pair_w.push_back(wri);
-        pair_w.push_back(wrj);
-        continue;
-      }
-      PairRecord p;
-      p.j = j;
-      const Vec3 gf = eq8_gradient(wri, Ci, rij);
-      const Vec3 gbar = eq6_gradient(wri, Ci, wrj, pair->cmat[j], rij);
-      for (int d = 0; d < 3; ++d) p.rij[d] = rij(d), p.gf[d] = gf(d), p.gbar[d] = gbar(d);
-      p.w_r = wri;
-      p.geom = eq11_geometry(rij, wri, wrj, gbar, 0.5 * (h[i] + h[j]));
-      pairs.push_back(p);
+      if (j < i) continue;    // the local pair (j, i) is in j's list (j == i is not a neighbour)
+      const double r = std::sqrt(Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]).squaredNorm());
+      pair_j.push_back(j);
+      pair_w.push_back(kernel.dw_dr(r, h[i]) / r);
+      pair_w.push_back(kernel.dw_dr(r, h[j]) / r);
     }
-    pair_num[i] = list_size() - pair_first[i];
+    pair_num[i] = static_cast<int>(pair_j.size()) - pair_first[i];
+  }
+  std::vector<PairRecord>().swap(pairs);    // the old records go first: never two lists at once
+  if (full_pairs) {
+    pairs.resize(pair_j.size());    // from empty: exactly this capacity
+    for (int i = 0; i < nlocal; ++i) {
+      const double *Ci = pair->cmat[i];
+      for (int k = pair_first[i]; k < pair_first[i] + pair_num[i]; ++k) {
+        const int j = pair_j[k];
+        const double wri = pair_w[2 * k], wrj = pair_w[2 * k + 1];
+        const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+        PairRecord &p = pairs[k];
+        p.j = j;
+        const Vec3 gfi = eq8_gradient(wri, Ci, rij);
+        const Vec3 gfj = eq8_gradient(wrj, pair->cmat[j], Vec3(-rij));
+        const Vec3 gbar = eq6_gradient(wri, Ci, wrj, pair->cmat[j], rij);
+        for (int d = 0; d < 3; ++d) {
+          p.rij[d] = rij(d), p.gf_i[d] = gfi(d), p.gf_j[d] = gfj(d), p.gbar[d] = gbar(d);
+        }
+        p.w_i = wri;
+        p.w_j = wrj;
+        p.geom = eq11_geometry(rij, wri, wrj, gbar, 0.5 * (h[i] + h[j]));
+      }
+    }
+    std::vector<int>().swap(pair_j);
+    std::vector<double>().swap(pair_w);
   }
   // per-atom masses (local + ghost), so that the pair loops index one array
   const int nall = atom->nlocal + atom->nghost;
@@ -565,6 +624,16 @@ void FixHypDiffDiffusion::build_pair_list()
   for (int i = 0; i < nall; ++i) pmass[i] = pair->mass_of(i);
   pairs_geometry = pair->geometry_evaluations;
   pairs_step = update->ntimestep;
+  list_first = pair_first.data(), list_num = pair_num.data(), list_j = pair_j.data(), list_w = pair_w.data();
+}
+
+// 1/rho of local + ghost atoms, once per pass (the pair loops multiply)
+void FixHypDiffDiffusion::refresh_inverse_densities()
+{
+  const double *rho = fluid->rho();
+  const int nall = atom->nlocal + atom->nghost;
+  inv_rho_.resize(nall);
+  for (int i = 0; i < nall; ++i) inv_rho_[i] = 1.0 / rho[i];
 }
 
 void FixHypDiffDiffusion::ensure_pair_list()
@@ -602,41 +671,88 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
   double badu = 0.0;
   double dtmin = std::numeric_limits<double>::infinity();
   const double *mass = pmass.data();
+  double *sg = grad_u[0], *gG = gflux[0];    // contiguous: row i at 3 i (the sums, local atoms)
+  refresh_inverse_densities();
+  const double *inv_rho = inv_rho_.data();
+  // settings as locals: the scattered stores of the pair loop could alias members, which the
+  // compiler would then reload for every pair
+  const bool volj = volume_j;
+  const PairTensorRule rule = pair_tensor;
+  const PairRecord *rec = pairs.data();
+  const int *cj_list = list_j;
+  const double *cw = list_w;
+  // side j goes to local j (the fix's own list) or to any j, ghosts too (the pair style's list,
+  // newton on: reverse-communicated below)
+  const bool ghost_sums = shared_list;
+  const int nacc = ghost_sums ? nlocal + atom->nghost : nlocal;
+  // only what this pass computes is reset (pass_a(false) keeps G)
+  if (need_grad) std::fill(sg, sg + 3 * nacc, 0.0);
+  if (with_flux_target) std::fill(gG, gG + 3 * nacc, 0.0);
 
+  // the pair sums: side i of every pair, side j (the mirror) when j is local
+  if (need_grad || with_flux_target) {
+    for (int i = 0; i < nlocal; ++i) {
+      if (!(mask[i] & groupbit)) continue;
+      Vec3 sum_grad = Vec3::Zero(), G = Vec3::Zero();
+      const DiffusionTensor Di = tensor_at(i);
+      const double *Ci = pair->cmat[i];
+      const double ui = u[i], rhoi = rho[i], mi = mass[i], inv_rhoi = inv_rho[i];
+      const double vol_i = mi * inv_rhoi;
+      const int kend = list_first[i] + list_num[i];
+      for (int k = list_first[i]; k < kend; ++k) {
+        const int j = FULL ? rec[k].j : cj_list[k];
+        if (ghost_sums && !(mask[j] & groupbit)) continue;    // the pair style's list has every atom
+        const bool jlocal = j < nacc;
+        const double du = u[j] - ui;
+        const double wri = FULL ? rec[k].w_i : cw[2 * k];
+        const double wrj = FULL ? rec[k].w_j : cw[2 * k + 1];
+        Vec3 rij;
+        if constexpr (FULL) rij = Vec3(rec[k].rij[0], rec[k].rij[1], rec[k].rij[2]);
+        else rij = Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+        if (need_grad) {
+          // side j: (m_i/rho_i) (u_i - u_j) w_j r_ji = (m_i/rho_i) du w_j r_ij
+          sum_grad.noalias() += (mass[j] * inv_rho[j] * du * wri) * rij;
+          if (jlocal) {
+            const double c = vol_i * du * wrj;
+            sg[3 * j] += c * rij(0), sg[3 * j + 1] += c * rij(1), sg[3 * j + 2] += c * rij(2);
+          }
+        }
+        if (with_flux_target) {
+          const DiffusionTensor Dj = tensor_at(j);
+          Vec3 gfi;
+          if constexpr (FULL) gfi = Vec3(rec[k].gf_i[0], rec[k].gf_i[1], rec[k].gf_i[2]);
+          else gfi = eq8_gradient(wri, Ci, rij);
+          const double Vj = mass[j] * (volj ? inv_rho[j] : inv_rhoi);
+          if (!jlocal) {
+            G.noalias() += (Vj * du) * pair_conductivity_apply(Di, Dj, rhoi, rho[j], gfi, rule);
+            continue;
+          }
+          Vec3 gfj;
+          if constexpr (FULL) gfj = Vec3(rec[k].gf_j[0], rec[k].gf_j[1], rec[k].gf_j[2]);
+          else gfj = eq8_gradient(wrj, pair->cmat[j], Vec3(-rij));
+          Vec3 Kgi, Kgj;
+          pair_conductivity_apply_both(Di, Dj, rhoi, rho[j], gfi, gfj, rule, Kgi, Kgj);
+          G.noalias() += (Vj * du) * Kgi;
+          // side j: V_i (u_i - u_j) K_ji.g_ji
+          const double Vi = volj ? vol_i : mi * inv_rho[j];
+          const Vec3 Gj = (-Vi * du) * Kgj;
+          gG[3 * j] += Gj(0), gG[3 * j + 1] += Gj(1), gG[3 * j + 2] += Gj(2);
+        }
+      }
+      for (int d = 0; d < 3; ++d) sg[3 * i + d] += sum_grad(d), gG[3 * i + d] += G(d);
+    }
+  }
+  if (ghost_sums) reverse_sums((need_grad ? 1 : 0) | (with_flux_target ? 2 : 0));
+
+  // per particle: the reconstruction gradient, the Eq. 12 speed, the step limit
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) {
-      grad_u[i][0] = grad_u[i][1] = grad_u[i][2] = 0.0;
-      gflux[i][0] = gflux[i][1] = gflux[i][2] = 0.0;
       vdiss[i] = 0.0;
       continue;
     }
-    Vec3 sum_grad = Vec3::Zero(), G = Vec3::Zero();
-    const DiffusionTensor Di = tensor_at(i);
-    const double *Ci = pair->cmat[i];
-    const int kend = pair_first[i] + pair_num[i];
-    for (int k = pair_first[i]; k < kend; ++k) {
-      const int j = FULL ? pairs[k].j : pair_j[k];
-      const double du = u[j] - u[i];
-      const double Vj = mass[j] / (volume_j ? rho[j] : rho[i]);
-      const double wri = FULL ? pairs[k].w_r : pair_w[2 * k];
-      Vec3 rij;
-      if constexpr (FULL) rij = Vec3(pairs[k].rij[0], pairs[k].rij[1], pairs[k].rij[2]);
-      else rij = Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-      if (need_grad) sum_grad.noalias() += (mass[j] / rho[j] * du * wri) * rij;
-      if (with_flux_target) {
-        const DiffusionTensor Dj = tensor_at(j);
-        Vec3 gf;
-        if constexpr (FULL) gf = Vec3(pairs[k].gf[0], pairs[k].gf[1], pairs[k].gf[2]);
-        else gf = eq8_gradient(wri, Ci, rij);
-        G.noalias() += (Vj * du) * pair_conductivity_apply(Di, Dj, rho[i], rho[j], gf, pair_tensor);
-      }
-    }
-    if (need_grad) {
-      const Vec3 gu = (recon_lesph ? unpack_symmetric(pair->cmat[i]) : Mat3::Identity()) * sum_grad;
-      grad_u[i][0] = gu(0), grad_u[i][1] = gu(1), grad_u[i][2] = gu(2);
-    }
-    if (with_flux_target) {
-      gflux[i][0] = G(0), gflux[i][1] = G(1), gflux[i][2] = G(2);
+    if (need_grad && recon_lesph) {
+      const Vec3 gu = unpack_symmetric(pair->cmat[i]) * Vec3(sg[3 * i], sg[3 * i + 1], sg[3 * i + 2]);
+      sg[3 * i] = gu(0), sg[3 * i + 1] = gu(1), sg[3 * i + 2] = gu(2);
     }
     double cs = 0.0;
     if (need_cs) {
@@ -660,7 +776,9 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
 }
 
 /* ----------------------------------------------------------------------
-   pass B (Eqs 6, 11): du_i/dt from the fluxes and the reconstructed dissipation
+   pass B (Eqs 6, 11): du_i/dt from the fluxes and the reconstructed dissipation. Every term is
+   antisymmetric in i <-> j (the flux divergence through gbar_ji = -gbar_ij, the dissipation
+   through the jump): side j gets the negative, with m_i for m_j.
 ------------------------------------------------------------------------- */
 
 void FixHypDiffDiffusion::pass_b()
@@ -684,70 +802,116 @@ template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
   const bool dissipate = a > 0.0, reconstruct = recon;
   double n_active = 0.0, n_zeroed = 0.0, n_capped = 0.0;    // locals: no aliasing with dudt
   const int nlocal = atom->nlocal;
+  const bool ghost_sums = shared_list;    // as in pass A
+  const int nacc = ghost_sums ? nlocal + atom->nghost : nlocal;
+  std::fill(dudt, dudt + nacc, 0.0);
+  refresh_inverse_densities();
+  const double *inv_rho = inv_rho_.data();
+  const bool divsum = divergence_sum, harmonic = harmonic_density, aligned = diss_aligned;
+  const PairRecord *rec = pairs.data();
+  const int *cj_list = list_j;
+  const double *cw = list_w;
   for (int i = 0; i < nlocal; ++i) {
-    dudt[i] = 0.0;
     if (!(mask[i] & groupbit)) continue;
     const Vec3 Fi(F[3 * i], F[3 * i + 1], F[3 * i + 2]);
     const Vec3 gui(gu[3 * i], gu[3 * i + 1], gu[3 * i + 2]);
-    const double ui = u[i], rhoi = rho[i], vi = vd[i], taui = tau[i];
-    const DiffusionTensor Di = diss_aligned ? tensor_at(i) : DiffusionTensor();
+    const double ui = u[i], rhoi = rho[i], vi = vd[i], taui = tau[i], mi = mass[i], inv_rhoi = inv_rho[i];
+    const DiffusionTensor Di = aligned ? tensor_at(i) : DiffusionTensor();
     double sum = 0.0;
     const double *Ci = pair->cmat[i];
     const double hi = h[i];
-    const int kend = pair_first[i] + pair_num[i];
-    for (int k = pair_first[i]; k < kend; ++k) {
-      const int j = FULL ? pairs[k].j : pair_j[k];
-      const double mj = mass[j];
+    const int kend = list_first[i] + list_num[i];
+    for (int k = list_first[i]; k < kend; ++k) {
+      const int j = FULL ? rec[k].j : cj_list[k];
+      if (ghost_sums && !(mask[j] & groupbit)) continue;
+      const bool jlocal = j < nacc;
+      // q: the pair's term per unit partner mass (side i: m_j q, side j: -m_i q)
       Vec3 rij, gbar;
       if constexpr (FULL) {
-        rij = Vec3(pairs[k].rij[0], pairs[k].rij[1], pairs[k].rij[2]);
-        gbar = Vec3(pairs[k].gbar[0], pairs[k].gbar[1], pairs[k].gbar[2]);
+        rij = Vec3(rec[k].rij[0], rec[k].rij[1], rec[k].rij[2]);
+        gbar = Vec3(rec[k].gbar[0], rec[k].gbar[1], rec[k].gbar[2]);
       } else {
         rij = Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-        gbar = eq6_gradient(pair_w[2 * k], Ci, pair_w[2 * k + 1], pair->cmat[j], rij);
+        gbar = eq6_gradient(cw[2 * k], Ci, cw[2 * k + 1], pair->cmat[j], rij);
       }
       const Vec3 Fj(F[3 * j], F[3 * j + 1], F[3 * j + 2]);
-      if (divergence_sum) {
-        sum += harmonic_density ? flux_divergence_pair_harmonic(mj, rhoi, rho[j], Fi, Fj, gbar)
-                                : flux_divergence_pair(mj, rhoi, rho[j], Fi, Fj, gbar);
+      const PairDensities dens = pair_densities(rhoi, rho[j], inv_rhoi, inv_rho[j]);
+      double q;
+      if (divsum) {
+        q = harmonic ? flux_divergence_pair_harmonic(1.0, dens, Fi, Fj, gbar)
+                             : flux_divergence_pair(1.0, dens, Fi, Fj, gbar);
       } else {
         Vec3 gf;
-        if constexpr (FULL) gf = Vec3(pairs[k].gf[0], pairs[k].gf[1], pairs[k].gf[2]);
-        else gf = eq8_gradient(pair_w[2 * k], Ci, rij);
+        if constexpr (FULL) gf = Vec3(rec[k].gf_i[0], rec[k].gf_i[1], rec[k].gf_i[2]);
+        else gf = eq8_gradient(cw[2 * k], Ci, rij);
         const Vec3 gj(2.0 * gbar - gf);
-        sum += harmonic_density
-            ? flux_divergence_pair_conjugate_harmonic(mj, rhoi, rho[j], Fi, Fj, gf, gj)
-            : flux_divergence_pair_conjugate(mj, rhoi, rho[j], Fi, Fj, gf, gj);
+        q = harmonic ? flux_divergence_pair_conjugate_harmonic(1.0, dens, Fi, Fj, gf, gj)
+                             : flux_divergence_pair_conjugate(1.0, dens, Fi, Fj, gf, gj);
       }
-      if (!dissipate) continue;
-      const double delta = ui - u[j];
-      if (delta == 0.0) continue;
-      double jump = delta;
-      if (reconstruct) {
-        const double ai = gui.dot(rij);
-        const double bj = gu[3 * j] * rij(0) + gu[3 * j + 1] * rij(1) + gu[3 * j + 2] * rij(2);
-        const double phi = pair_limiter(ai, bj);
-        double ui_star, uj_star;
-        midpoint_values(ui, u[j], ai, bj, phi, ui_star, uj_star);
-        const double dstar = ui_star - uj_star;
-        jump = clamp_jump(delta, dstar);
-        n_active += 1.0;
-        n_zeroed += jump == 0.0 ? 1.0 : 0.0;
-        n_capped += (jump != 0.0 && std::fabs(dstar) > std::fabs(delta)) ? 1.0 : 0.0;
+      if (dissipate) {
+        const double delta = ui - u[j];
+        double jump = delta;
+        if (reconstruct && delta != 0.0) {
+          const double ai = gui.dot(rij);
+          const double bj = gu[3 * j] * rij(0) + gu[3 * j + 1] * rij(1) + gu[3 * j + 2] * rij(2);
+          const double phi = pair_limiter(ai, bj);
+          double ui_star, uj_star;
+          midpoint_values(ui, u[j], ai, bj, phi, ui_star, uj_star);
+          const double dstar = ui_star - uj_star;
+          jump = clamp_jump(delta, dstar);
+          const double sides = jlocal ? 2.0 : 1.0;    // both directions are counted
+          n_active += sides;
+          n_zeroed += jump == 0.0 ? sides : 0.0;
+          n_capped += (jump != 0.0 && std::fabs(dstar) > std::fabs(delta)) ? sides : 0.0;
+        }
+        if (jump != 0.0) {
+          double vbar = 0.5 * (vi + vd[j]);
+          if (aligned) {
+            const double r2 = rij.squaredNorm();
+            vbar = 0.5 * (aligned_dissipation_speed(Di, rij, r2, taui, vi) +
+                          aligned_dissipation_speed(tensor_at(j), rij, r2, tau[j], vd[j]));
+          }
+          const double geom = FULL ? rec[k].geom
+                                   : eq11_geometry(rij, cw[2 * k], cw[2 * k + 1], gbar, 0.5 * (hi + h[j]));
+          q += dissipation_pair(1.0, dens, a, vbar, jump, geom);
+        }
       }
-      double vbar = 0.5 * (vi + vd[j]);
-      if (diss_aligned) {
-        const double r2 = rij.squaredNorm();
-        vbar = 0.5 * (aligned_dissipation_speed(Di, rij, r2, taui, vi) +
-                      aligned_dissipation_speed(tensor_at(j), rij, r2, tau[j], vd[j]));
-      }
-      const double geom = FULL ? pairs[k].geom
-                               : eq11_geometry(rij, pair_w[2 * k], pair_w[2 * k + 1], gbar, 0.5 * (hi + h[j]));
-      sum += dissipation_pair(mj, 0.5 * (rhoi + rho[j]), a, vbar, jump, geom);
+      sum += mass[j] * q;
+      if (jlocal) dudt[j] -= mi * q;
     }
-    dudt[i] = sum;
+    dudt[i] += sum;
   }
+  if (ghost_sums) reverse_sums(4);
   clamp_active += n_active, clamp_zeroed += n_zeroed, clamp_capped += n_capped;
+}
+
+void FixHypDiffDiffusion::reverse_sums(int fields)
+{
+  if (!fields) return;
+  reverse_fields = fields;
+  comm->reverse_comm(this, ((fields & 1) ? 3 : 0) + ((fields & 2) ? 3 : 0) + ((fields & 4) ? 1 : 0));
+}
+
+int FixHypDiffDiffusion::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; ++i) {
+    if (reverse_fields & 1) buf[m++] = grad_u[i][0], buf[m++] = grad_u[i][1], buf[m++] = grad_u[i][2];
+    if (reverse_fields & 2) buf[m++] = gflux[i][0], buf[m++] = gflux[i][1], buf[m++] = gflux[i][2];
+    if (reverse_fields & 4) buf[m++] = dudt[i];
+  }
+  return m;
+}
+
+void FixHypDiffDiffusion::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int k = 0; k < n; ++k) {
+    const int i = list[k];
+    if (reverse_fields & 1) grad_u[i][0] += buf[m++], grad_u[i][1] += buf[m++], grad_u[i][2] += buf[m++];
+    if (reverse_fields & 2) gflux[i][0] += buf[m++], gflux[i][1] += buf[m++], gflux[i][2] += buf[m++];
+    if (reverse_fields & 4) dudt[i] += buf[m++];
+  }
 }
 
 /* ---------------------------------------------------------------------- */

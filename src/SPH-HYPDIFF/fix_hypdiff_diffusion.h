@@ -126,21 +126,27 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   double *kpar = nullptr, *kperp = nullptr, *tau = nullptr;    // parameters (local + ghost)
   double *dudt = nullptr;       // scratch (local)
 
-  // ---- pair list: pairs with r < max(H_i, H_j), both in the group ----
+  // ---- pair list: pairs with r < max(H_i, H_j), both in the group, each pair once ----
+  // A half list: the pairs of local i with every ghost j and with the local j > i. A pass adds a
+  // pair's term to i and, when j is local, its mirror (antisymmetric fluxes: the negative, so
+  // that the sums conserve to round-off) to j; a pair with a ghost j is also on j's owning rank
+  // (or, on one rank, as the pair of j with the image of i), which adds it to j there: no reverse
+  // communication. Half the pair evaluations and half the records of a full list.
   // Two layouts (keyword pairs), the same numbers to the bit:
-  //  full: one record per pair and side with its derived geometry (96 bytes: r_ij, the Eq. 8
-  //    and Eq. 6 gradients, the Eq. 11 factor); read sequentially, the fastest for static runs,
-  //    where the list is built once, but ~7 of the 8 KB per particle of a static run;
+  //  full: one record per pair with its derived geometry (128 bytes: r_ij, the two kernel slopes,
+  //    the Eq. 8 gradients of both sides, the Eq. 6 gradient, the Eq. 11 factor); read
+  //    sequentially, the fastest for static runs, where the list is built once;
   //  compact: j and the two kernel slopes W'(r, h_i)/r, W'(r, h_j)/r (20 bytes); the passes
-  //    recompute the rest from the positions and C_i, C_j by the same expressions (1.5x slower
-  //    per static step, 3.3 KB per particle; as fast as full where the list is rebuilt every step).
+  //    recompute the rest from the positions and C_i, C_j by the same expressions (slower per
+  //    static step; as fast as full where the list is rebuilt every step).
   struct PairRecord {
     int j;
     double rij[3];
-    double w_r;       // W'(r, h_i)/r: plain grad_i W(h_i) = w_r r_ij
-    double gf[3];     // Eq. 8 gradient: C_i grad_i W(h_i) (LESPH) or grad_i W(h_i)
-    double gbar[3];   // Eq. 6 gradient, antisymmetric in i <-> j
-    double geom;      // Eq. 11 geometric factor
+    double w_i, w_j;    // W'(r, h_i)/r, W'(r, h_j)/r: plain grad_i W(h_i) = w_i r_ij
+    double gf_i[3];     // Eq. 8 gradient of side i: C_i grad_i W(h_i) (LESPH) or grad_i W(h_i)
+    double gf_j[3];     // the same of side j: C_j grad_j W(h_j), grad_j = -grad_i
+    double gbar[3];     // Eq. 6 gradient (side i), antisymmetric in i <-> j
+    double geom;        // Eq. 11 geometric factor (symmetric)
   };
   // the pair geometry, one expression each for both layouts (so they agree to the bit)
   HypDiff::Vec3 eq8_gradient(double wri, const double *Ci, const HypDiff::Vec3 &rij) const
@@ -161,15 +167,29 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
     return HypDiff::dissipation_geometry(
         rij, diss_kernel ? HypDiff::Vec3(0.5 * (wri * rij + wrj * rij)) : gbar, hbar, epsilon);
   }
-  enum class PairStore { AUTO, FULL, COMPACT };
+  //  shared: the pairs the force pass of pair_style hypdiff/hydro visits (its half list, newton
+  //    on: side j of a pair with a ghost j goes to the ghost and is reverse-communicated), j and
+  //    the two slopes as compact, recorded by the hydro as it goes: no list of the fix's own
+  //    and no neighbour search; auto's choice where the hydro moves the particles.
+  enum class PairStore { AUTO, FULL, COMPACT, SHARED };
   PairStore pair_store = PairStore::AUTO;
   bool full_pairs = true;          // the layout of the current list (AUTO: full if static)
+  bool shared_list = false;        // the current list is the pair style's (pairs shared)
+  bool want_shared_pairs() const;  // the choice of pairs auto/shared for this pair style and fluid
+  // the current list, whichever holds it: [list_first[i], + list_num[i]) in list_j / list_w
+  const int *list_first = nullptr, *list_num = nullptr, *list_j = nullptr;
+  const double *list_w = nullptr;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  int reverse_fields = 0;          // reverse comm: bit 1 grad u sums, bit 2 G, bit 4 du/dt
   std::vector<PairRecord> pairs;   // full
   std::vector<int> pair_j;         // compact
-  std::vector<double> pair_w;      // compact: 2 per pair, w_r(h_i), w_r(h_j)
+  std::vector<double> pair_w;      // compact: 2 per pair, W'(r, h_i)/r, W'(r, h_j)/r
   std::vector<int> cand_j;        // scratch: the interacting neighbours of one atom
   std::vector<int> pair_first, pair_num;
   std::vector<double> pmass;      // masses of local + ghost atoms, with the pair list
+  std::vector<double> inv_rho_;   // 1/rho of local + ghost atoms (refresh_inverse_densities)
+  void refresh_inverse_densities();
   bigint pairs_geometry = -1;     // pair->geometry_evaluations the list was built from
   bigint pairs_step = -1;
   bool lesph = true;
@@ -180,6 +200,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   bigint steps_done = 0;
 
   enum CommStage { COMM_PASS_B, COMM_FIELD, COMM_PARAMS, COMM_BFIELD };
+  void reverse_sums(int fields);   // adds the ghosts' pair sums to their owners (pairs shared)
   CommStage comm_stage = COMM_PASS_B;
 
   void parse_param(Param &p, const char *arg, const char *keyword);

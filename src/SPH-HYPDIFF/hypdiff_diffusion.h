@@ -13,6 +13,7 @@
 
 #include "hypdiff_eos.h"
 #include "hypdiff_geometry.h"
+#include "hypdiff_inline.h"
 
 #include <algorithm>
 #include <cmath>
@@ -80,7 +81,7 @@ inline double tensor_magnitude(const DiffusionTensor &D) { return std::max(D.kpa
 // meets a hot dilute one, the dense particle next to the jump claims a flux rho_dense kappa
 // grad u that its dilute neighbours cannot supply, and goes negative (tools/stability 7).
 // Across a pair with K_i = 0 (bzero none) HARMONIC gives 0: an insulator conducts nothing.
-inline Vec3 pair_conductivity_apply(const DiffusionTensor &Di, const DiffusionTensor &Dj,
+HYPDIFF_PAIR_INLINE Vec3 pair_conductivity_apply(const DiffusionTensor &Di, const DiffusionTensor &Dj,
                                     double rhoi, double rhoj, const Vec3 &g, PairTensorRule rule)
 {
   switch (rule) {
@@ -90,9 +91,33 @@ inline Vec3 pair_conductivity_apply(const DiffusionTensor &Di, const DiffusionTe
       const double Ki = rhoi * tensor_magnitude(Di), Kj = rhoj * tensor_magnitude(Dj);
       const double Ksum = Ki + Kj;
       if (!(Ksum > 0.0)) return Vec3::Zero();
-      return Vec3(((rhoi * Kj) * Di.apply(g) + (rhoj * Ki) * Dj.apply(g)) / Ksum);
+      return Vec3(((rhoi * Kj) * Di.apply(g) + (rhoj * Ki) * Dj.apply(g)) * (1.0 / Ksum));
     }
   }
+}
+
+// Both sides of a pair at once (the half pair list): K_ij.g_i and K_ji.g_j, the same numbers as
+// two calls of pair_conductivity_apply with (i, j) swapped. HARMONIC's tensor is symmetric in
+// i <-> j, so its weights are computed once.
+HYPDIFF_PAIR_INLINE void pair_conductivity_apply_both(const DiffusionTensor &Di, const DiffusionTensor &Dj,
+                                                      double rhoi, double rhoj, const Vec3 &gi,
+                                                      const Vec3 &gj, PairTensorRule rule, Vec3 &Kgi,
+                                                      Vec3 &Kgj)
+{
+  if (rule != PairTensorRule::HARMONIC) {
+    Kgi = pair_conductivity_apply(Di, Dj, rhoi, rhoj, gi, rule);
+    Kgj = pair_conductivity_apply(Dj, Di, rhoj, rhoi, gj, rule);
+    return;
+  }
+  const double Ki = rhoi * tensor_magnitude(Di), Kj = rhoj * tensor_magnitude(Dj);
+  const double Ksum = Ki + Kj;
+  if (!(Ksum > 0.0)) {
+    Kgi = Kgj = Vec3::Zero();
+    return;
+  }
+  const double ci = rhoi * Kj, cj = rhoj * Ki, s = 1.0 / Ksum;
+  Kgi = (ci * Di.apply(gi) + cj * Dj.apply(gi)) * s;
+  Kgj = (cj * Dj.apply(gj) + ci * Di.apply(gj)) * s;
 }
 
 // Eqs 15-16, one semi-implicit kick of the flux over dt_kick (half a step in the KDK scheme):
@@ -201,6 +226,44 @@ inline double dissipation_pair(double mj, double rhobar, double alpha, double vb
                                double geometry)
 {
   return (mj / rhobar) * alpha * vbar * jump * geometry;
+}
+
+// The pair terms above with the pair's reciprocal densities computed once per pair: the same
+// values to round-off (unit test PairTermsReciprocal), with one division per pair (1/rhobar)
+// where the forms above take up to eight (Vec3 / double divides each component). The half-list
+// pair loops of fix hypdiff/diffusion call these, with 1/rho per atom computed once per pass.
+struct PairDensities {
+  double inv_i, inv_j, inv_bar;    // 1/rho_i, 1/rho_j, 1/rhobar, rhobar = (rho_i + rho_j)/2
+};
+HYPDIFF_PAIR_INLINE PairDensities pair_densities(double rhoi, double rhoj, double inv_rhoi, double inv_rhoj)
+{
+  return {inv_rhoi, inv_rhoj, 2.0 / (rhoi + rhoj)};
+}
+HYPDIFF_PAIR_INLINE double flux_divergence_pair(double mj, const PairDensities &d, const Vec3 &Fi,
+                                                const Vec3 &Fj, const Vec3 &gbar)
+{
+  return -mj * (Fi + Fj).dot(gbar) * (d.inv_i * d.inv_j);
+}
+HYPDIFF_PAIR_INLINE double flux_divergence_pair_harmonic(double mj, const PairDensities &d, const Vec3 &Fi,
+                                                         const Vec3 &Fj, const Vec3 &gbar)
+{
+  return -mj * (Fi.dot(gbar) * d.inv_i + Fj.dot(gbar) * d.inv_j) * d.inv_bar;
+}
+HYPDIFF_PAIR_INLINE double flux_divergence_pair_conjugate(double mj, const PairDensities &d, const Vec3 &Fi,
+                                                          const Vec3 &Fj, const Vec3 &gi, const Vec3 &gj)
+{
+  return -mj * (Fi.dot(gi) + Fj.dot(gj)) * (d.inv_i * d.inv_j);
+}
+HYPDIFF_PAIR_INLINE double flux_divergence_pair_conjugate_harmonic(double mj, const PairDensities &d,
+                                                                   const Vec3 &Fi, const Vec3 &Fj,
+                                                                   const Vec3 &gi, const Vec3 &gj)
+{
+  return -mj * (Fi.dot(gi) * d.inv_i + Fj.dot(gj) * d.inv_j) * d.inv_bar;
+}
+HYPDIFF_PAIR_INLINE double dissipation_pair(double mj, const PairDensities &d, double alpha, double vbar,
+                                            double jump, double geometry)
+{
+  return mj * d.inv_bar * alpha * vbar * jump * geometry;
 }
 
 // Courant-like step limits (physics.md §3, prototype-findings §6, tools/stability):

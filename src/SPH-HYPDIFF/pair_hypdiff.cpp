@@ -268,6 +268,7 @@ void PairHypDiff::init_style()
   // physics modules set these again in their init(), which runs after this one
   ghost_cmat_requested = false;
   correction_requested = false;
+  share_pairs_requested = false;
 }
 
 void PairHypDiff::add_neighbor_requests()
@@ -789,7 +790,10 @@ void PairHypDiff::unpack_forward_comm(int n, int first, double *buf)
 double PairHypDiff::memory_usage()
 {
   return static_cast<double>(nmax) * (6 * sizeof(double) + 2 * sizeof(double) + 5 * sizeof(int)) +
-      static_cast<double>(support_j.capacity()) * (sizeof(int) + sizeof(double));
+      static_cast<double>(support_j.capacity()) * (sizeof(int) + sizeof(double)) +
+      static_cast<double>(shared_pairs.first.capacity() + shared_pairs.num.capacity() +
+                          shared_pairs.j.capacity()) * sizeof(int) +
+      static_cast<double>(shared_pairs.w.capacity()) * sizeof(double);
 }
 
 const double *PairHypDiff::fluid_h() const

@@ -77,6 +77,22 @@ class PairHypDiff : public Pair {
   // cutoff. Returns false (and changes nothing) when neighbour lists of other styles exist.
   bool grow_cutoff();
   double cutoff() const { return cut_global; }
+  // ---- the force pass's pairs, shared with physics modules ----
+  // A module that sums over the same pairs (fix hypdiff/diffusion in a moving gas) sets
+  // share_pairs_requested in its init() (reset by this style's init); a style whose force pass
+  // visits the pairs r < max(H_i, H_j) once (provides_shared_pairs: hypdiff/hydro) then records
+  // each pair as it goes: j and the kernel slopes W'(r, h_i)/r, W'(r, h_j)/r, 20 bytes a pair. The
+  // list is the force pass's half list with newton on: a pair with a ghost j is on one rank only,
+  // so a module adds the pair's side j to the ghost and reverse-communicates it.
+  struct SharedPairs {
+    std::vector<int> first, num, j;    // per local atom: [first, first + num) in j and w
+    std::vector<double> w;              // 2 per pair: W'(r, h_i)/r, W'(r, h_j)/r
+    bigint step = -1;                   // timestep of the force pass that wrote it
+  };
+  bool share_pairs_requested = false;
+  SharedPairs shared_pairs;
+  virtual bool provides_shared_pairs() const { return false; }
+
   // Every pair of atom types must reach this style (the SPH sums need every neighbour): under
   // pair_style hybrid a type pair given to another sub-style, or to none, is skipped in this
   // style's neighbour lists. Errors naming the first such pair; called by fix hypdiff/fluid's

@@ -330,6 +330,16 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
   // u is a specific energy in velocity^2 units (B^2/rho too): the pair terms are in mass
   // velocity^2 (/length); LAMMPS wants energy (/length): mvv2e (1 in lj, si, cgs, micro, nano)
   const double fscale = force->mvv2e;
+  // the pairs for a module that shares them (share_pairs_requested)
+  const bool share = share_pairs_requested;
+  SharedPairs &sp = shared_pairs;
+  if (share) {
+    sp.first.assign(nlocal, 0);
+    sp.num.assign(nlocal, 0);
+    sp.j.clear();
+    sp.w.clear();
+    sp.step = update->ntimestep;
+  }
   for (int ii = 0; ii < half_list->inum; ++ii) {
     const int i = half_list->ilist[ii];
     if (!(ustate[i] > 0.0) && !bad_u_atom) bad_u_atom = atom->tag[i], bad_u_value = ustate[i];
@@ -353,12 +363,21 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
       Vi = vol[i];
     }
     const int npair = interacting_neighbours(i, half_list, pair_j);
+    if (share) {
+      sp.first[i] = static_cast<int>(sp.j.size());
+      sp.num[i] = npair;
+    }
     for (int k = 0; k < npair; ++k) {
       const int j = pair_j[k];
       const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
       const double rsq = rij.squaredNorm();
       const double r = std::sqrt(rsq);
       const double wi = 0.5 * kernel.dw_dr(r, hi) / r, wj = 0.5 * kernel.dw_dr(r, h[j]) / r;
+      if (share) {    // 2 wi = W'(r, h_i)/r to the bit (a power of 2)
+        sp.j.push_back(j);
+        sp.w.push_back(2.0 * wi);
+        sp.w.push_back(2.0 * wj);
+      }
       // the pair gradient; with MHD from its one-sided parts, which the cleaning needs apart
       PairGradientParts parts;
       Vec3 gbar;

@@ -70,6 +70,7 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   double *dpsidt = nullptr;        // d(psi/c_h)/dt (mhd yes, clean yes; local atoms)
   double *divb = nullptr;          // (div B)_i difference form (mhd yes; local atoms)
   void *extract(const char *, int &) override;
+  bool provides_shared_pairs() const override { return true; }
 
  protected:
   void force_pass(int, int) override;
