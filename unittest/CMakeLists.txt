@@ -58,6 +58,9 @@ add_test(NAME mti_linear COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools
 
 # the thermal (entropy) mode's dispersion relations, Fourier cubic and telegraph quartic (tools/thermal)
 add_test(NAME thermal_mode_theory COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/thermal/thermal_mode.py --selftest)
+# the report's "which method when" section builds from the committed sweep (into the build folder)
+add_test(NAME which_method_report COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/report/which_method.py
+         --out ${CMAKE_BINARY_DIR}/unittest/which_method)
 
 # SPH_HYPDIFF_SANITIZE: the test executables are instrumented too, and every test (the script tests
 # run the instrumented lmp) gets the sanitizer runtime options

@@ -12,7 +12,7 @@ process at a time), fits the entropy-mode rate (examples/thermal_mode/fit_mode.p
 The run length is `efolds` Fourier e-folding times, capped at `tmax` (sound-crossing units of one
 spacing), so that small D stay affordable.
 
-  /usr/bin/python3 tools/thermal/sweep.py --lmp /tmp/lmp_thermal            # the committed sweep
+  /usr/bin/python3 tools/thermal/sweep.py --lmp build/lmp                   # the committed sweep
   /usr/bin/python3 tools/thermal/sweep.py --reuse                           # re-fit/plot, no new runs
   /usr/bin/python3 tools/thermal/sweep.py --D 10 --methods parabolic,hyp1   # a subset
 """
@@ -43,6 +43,11 @@ LABEL = {"hyp1": "hyperbolic, speed sound 1", "hyp3": "hyperbolic, speed sound 3
          "parabolic": "explicit parabolic", "rkl2": "parabolic RKL2"}
 
 
+def shown(cmd):
+    """the command as recorded: no machine paths (the binary as lmp, the checkout as <repo>)"""
+    return " ".join(["lmp"] + cmd[1:]).replace(ROOT, "<repo>")
+
+
 def run_one(lmp, outdir, D, name, a):
     method, f = METHODS[name]
     tag = f"sw_D{D:g}_n{a.nlambda}_{name}"
@@ -58,7 +63,7 @@ def run_one(lmp, outdir, D, name, a):
         wall = time.monotonic() - t0
         if p.returncode != 0 or "RESULT" not in p.stdout:
             print(p.stdout[-2000:], p.stderr[-2000:])
-            return dict(tag=tag, D=D, name=name, failed=True, cmd=" ".join(cmd))
+            return dict(tag=tag, D=D, name=name, failed=True, cmd=shown(cmd))
         with open(os.path.join(outdir, tag + ".wall"), "w") as fh:
             fh.write(f"{wall:.3f}\n")
     text = open(log).read()
@@ -69,7 +74,7 @@ def run_one(lmp, outdir, D, name, a):
     wallf = os.path.join(outdir, tag + ".wall")
     wall = float(open(wallf).read()) if os.path.exists(wallf) else float("nan")
     fit, _ = fit_mode.analyse(amp)
-    r = dict(tag=tag, D=D, name=name, method=method, f=f, cmd=" ".join(cmd), loop_time=loop, wall=wall,
+    r = dict(tag=tag, D=D, name=name, method=method, f=f, cmd=shown(cmd), loop_time=loop, wall=wall,
              steps=int(res["steps"]), dt0=float(res["dt0"]), dtcond=float(res["dtcond"]),
              stages=float(res["stages"]), particles=int(res["particles"]), h=float(res["h"]),
              energy_drift=float(res["energy_drift"]))
@@ -162,8 +167,8 @@ def write_results(rows, a, resdir):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--lmp", default="/tmp/lmp_thermal" if os.path.exists("/tmp/lmp_thermal")
-                    else os.path.join(ROOT, "build", "lmp"))
+    ap.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp"),
+                    help="LAMMPS binary (a copy of it keeps a long sweep safe from rebuilds)")
     ap.add_argument("--D", default="30,10,3,1,0.3", help="comma list of D/(h c_s)")
     ap.add_argument("--methods", default="parabolic,hyp1,hyp3,rkl2")
     ap.add_argument("--hyp3-min-D", type=float, default=10.0, help="run hyp3 only at D >= this")
