@@ -25,6 +25,9 @@ option(SPH_HYPDIFF_BENCH "Build the SPH-HYPDIFF micro benchmarks" OFF)
 # ASan + UBSan on the package's own sources and the tests only (LAMMPS' objects stay uninstrumented,
 # so the build is nearly as fast as the normal one); the executables link the sanitizer runtimes.
 # Use a build folder of its own: tools/bootstrap.sh asan (build-asan/) configures and tests it.
+# e.g. native (the build machine's vector units: AVX2/AVX-512 on current x86) for a cluster build;
+# empty: the compiler's default target (portable binaries, CI)
+set(SPH_HYPDIFF_ARCH "" CACHE STRING "Compile the SPH-HYPDIFF sources with -march=<value> (empty: default)")
 option(SPH_HYPDIFF_SANITIZE "Instrument the SPH-HYPDIFF sources and tests with -fsanitize=address,undefined" OFF)
 set(SPH_HYPDIFF_SAN_COMPILE -fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g)
 set(SPH_HYPDIFF_SAN_LINK -fsanitize=address,undefined)
@@ -72,11 +75,22 @@ add_library(sphhypdiff_physics STATIC
   ${SPH_HYPDIFF_DIR}/hypdiff_exact.cpp)
 target_include_directories(sphhypdiff_physics PUBLIC ${SPH_HYPDIFF_DIR})
 target_link_libraries(sphhypdiff_physics PUBLIC Eigen3::Eigen)
+# options of the package's own sources (and the tests): an instruction set, the sanitizers
+set(SPH_HYPDIFF_SOURCE_OPTIONS)
+if(SPH_HYPDIFF_ARCH)
+  list(APPEND SPH_HYPDIFF_SOURCE_OPTIONS -march=${SPH_HYPDIFF_ARCH})
+  message(STATUS "SPH-HYPDIFF: package sources and tests with -march=${SPH_HYPDIFF_ARCH}")
+endif()
 if(SPH_HYPDIFF_SANITIZE)
+  list(APPEND SPH_HYPDIFF_SOURCE_OPTIONS ${SPH_HYPDIFF_SAN_COMPILE})
+endif()
+if(SPH_HYPDIFF_SOURCE_OPTIONS)
   # per source (the lammps target is defined in LAMMPS' cmake folder: TARGET_DIRECTORY reaches it)
   set_source_files_properties(${SPH_HYPDIFF_SOURCES} TARGET_DIRECTORY lammps
-                              PROPERTIES COMPILE_OPTIONS "${SPH_HYPDIFF_SAN_COMPILE}")
-  target_compile_options(sphhypdiff_physics PRIVATE ${SPH_HYPDIFF_SAN_COMPILE})
+                              PROPERTIES COMPILE_OPTIONS "${SPH_HYPDIFF_SOURCE_OPTIONS}")
+  target_compile_options(sphhypdiff_physics PRIVATE ${SPH_HYPDIFF_SOURCE_OPTIONS})
+endif()
+if(SPH_HYPDIFF_SANITIZE)
   target_link_options(lmp PRIVATE ${SPH_HYPDIFF_SAN_LINK})
   message(STATUS "SPH-HYPDIFF: ASan+UBSan on the package sources and tests (LAMMPS not instrumented)")
 endif()

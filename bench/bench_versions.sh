@@ -5,11 +5,12 @@
 #
 #   BASE_LMP=/path/to/old/lmp bash bench/bench_versions.sh [LMP] [NSTEPS]
 #
-# Environment: BASE_LMP (required), REPEAT (3), RANKS ("1"), REP (2 -> 32768 particles), MPIRUN.
+# Environment: BASE_LMP (required), REPEAT (3), RANKS ("1"), REP (2 -> 32768 particles), MPIRUN,
+# SUFFIX (a second comparison kept beside the first: versions_SUFFIX.md, logs_versions_SUFFIX/).
 # Writes bench/results/versions.md (+ logs): min and median per variant and binary, and the
 # ratio new/base of each.
 set -euo pipefail
-NAME=bench_versions
+NAME=bench_versions${SUFFIX:+_$SUFFIX}
 RANKS="${RANKS:-1}"
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/bench_common.sh"
 REPEAT="${REPEAT:-3}"
@@ -40,7 +41,7 @@ for np in $RANKS; do
 done
 LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg)"
 
-OUT="$RESULTS/versions.md"
+OUT="$RESULTS/versions${SUFFIX:+_$SUFFIX}.md"
 {
   echo "# The same inputs on two binaries: this build against BASE_LMP"
   echo

@@ -62,6 +62,12 @@ add_test(NAME thermal_mode_theory COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_D
 add_test(NAME which_method_report COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/report/which_method.py
          --out ${CMAKE_BINARY_DIR}/unittest/which_method)
 
+# SPH_HYPDIFF_ARCH: the tests' Eigen code with the same instruction set as the package's
+if(SPH_HYPDIFF_ARCH)
+  foreach(tgt ${SPH_HYPDIFF_TEST_TARGETS})
+    target_compile_options(${tgt} PRIVATE -march=${SPH_HYPDIFF_ARCH})
+  endforeach()
+endif()
 # SPH_HYPDIFF_SANITIZE: the test executables are instrumented too, and every test (the script tests
 # run the instrumented lmp) gets the sanitizer runtime options
 if(SPH_HYPDIFF_SANITIZE)
