@@ -43,6 +43,11 @@ def main():
     ap.add_argument("--png", default=None)
     ap.add_argument("--linear", type=float, default=None,
                     help="also draw exp(R t/t_buoy) (R = 2 sigma t_buoy of tools/mti/mti_linear.py)")
+    ap.add_argument("--control", default=None,
+                    help="history of the isotropic control (case 5): print E_kin(band) of each run over "
+                         "the control's at every --every t_buoy and fit ln(ratio) over [t1, t2] (the "
+                         "conduction-driven part of the growth, under a damping common to both)")
+    ap.add_argument("--every", type=float, default=0.25)
     args = ap.parse_args()
     rows = []
     for h in args.hist:
@@ -53,6 +58,26 @@ def main():
         print(f"GROWTH tag={tag} window={args.t1:g}-{args.t2:g} ekin_rate={rate:.4f} r2={r2:.4f} "
               f"t_end={d[-1, 0]:.3f} ekin0={d[0, 2]:.3e} ekin_end={d[-1, 2]:.3e} ekin_max={d[:, 2].max():.3e} "
               f"bz2_end={d[-1, 4]:.4f} bz2_max={d[:, 4].max():.4f} dTband_end={d[-1, 5]:.4f}")
+    if args.control:
+        c = load(args.control)
+        for tag, d, _ in rows:
+            t_end = min(d[-1, 0], c[-1, 0])
+            ratio = lambda t: np.interp(t, d[:, 0], d[:, 2]) / np.interp(t, c[:, 0], c[:, 2])
+            ts = np.arange(args.every, t_end + 1e-9, args.every)
+            if len(ts) == 0 or ts[-1] < t_end - 1e-3:
+                ts = np.append(ts, t_end)
+            print(f"CONTROL tag={tag} control={os.path.basename(args.control).replace('.hist', '')}")
+            print("| t/t_buoy | E_kin band | control | ratio | <B_z^2/B^2> run / control | dTband run / control |")
+            print("|---|---|---|---|---|---|")
+            for t in ts:
+                print(f"| {t:.2f} | {np.interp(t, d[:, 0], d[:, 2]):.3e} | {np.interp(t, c[:, 0], c[:, 2]):.3e} | "
+                      f"{ratio(t):.2f} | {np.interp(t, d[:, 0], d[:, 4]):.3f} / {np.interp(t, c[:, 0], c[:, 4]):.3f} | "
+                      f"{np.interp(t, d[:, 0], d[:, 5]):.3f} / {np.interp(t, c[:, 0], c[:, 5]):.3f} |")
+            tt = d[:, 0][(d[:, 0] >= args.t1) & (d[:, 0] <= min(args.t2, t_end))]
+            if len(tt) >= 3:
+                slope = np.polyfit(tt, np.log(ratio(tt)), 1)[0]
+                print(f"RATIO tag={tag} window={args.t1:g}-{min(args.t2, t_end):.3f} ratio_rate={slope:.4f} "
+                      f"(d ln(E/E_control)/d(t/t_buoy); linear theory 2 sigma t_buoy, tools/mti/mti_linear.py)")
     if args.png:
         import matplotlib
         matplotlib.use("Agg")
