@@ -545,11 +545,7 @@ void FixHypDiffDiffusion::build_pair_list()
                  "(pairs shared; step {} vs {})", id, sp.step, update->ntimestep);
     full_pairs = false;
     list_first = sp.first.data(), list_num = sp.num.data(), list_j = sp.j.data(), list_w = sp.w.data();
-    const int nall = atom->nlocal + atom->nghost;
-    pmass.resize(nall);
-    for (int i = 0; i < nall; ++i) pmass[i] = pair->mass_of(i);
-    pairs_geometry = pair->geometry_evaluations;
-    pairs_step = update->ntimestep;
+    refresh_atom_data();
     return;
   }
   const double *h = fluid->h();
@@ -618,22 +614,22 @@ void FixHypDiffDiffusion::build_pair_list()
     std::vector<int>().swap(pair_j);
     std::vector<double>().swap(pair_w);
   }
-  // per-atom masses (local + ghost), so that the pair loops index one array
-  const int nall = atom->nlocal + atom->nghost;
-  pmass.resize(nall);
-  for (int i = 0; i < nall; ++i) pmass[i] = pair->mass_of(i);
-  pairs_geometry = pair->geometry_evaluations;
-  pairs_step = update->ntimestep;
   list_first = pair_first.data(), list_num = pair_num.data(), list_j = pair_j.data(), list_w = pair_w.data();
+  refresh_atom_data();
 }
 
-// 1/rho of local + ghost atoms, once per pass (the pair loops multiply)
-void FixHypDiffDiffusion::refresh_inverse_densities()
+// per-atom masses and 1/rho (local + ghost) with the pair list, so that the pair loops index one
+// array and multiply: both change only where the list is rebuilt (a density pass: every step in
+// a moving gas, at a re-neighbouring in a static one)
+void FixHypDiffDiffusion::refresh_atom_data()
 {
   const double *rho = fluid->rho();
   const int nall = atom->nlocal + atom->nghost;
+  pmass.resize(nall);
   inv_rho_.resize(nall);
-  for (int i = 0; i < nall; ++i) inv_rho_[i] = 1.0 / rho[i];
+  for (int i = 0; i < nall; ++i) pmass[i] = pair->mass_of(i), inv_rho_[i] = 1.0 / rho[i];
+  pairs_geometry = pair->geometry_evaluations;
+  pairs_step = update->ntimestep;
 }
 
 void FixHypDiffDiffusion::ensure_pair_list()
@@ -672,7 +668,6 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
   double dtmin = std::numeric_limits<double>::infinity();
   const double *mass = pmass.data();
   double *sg = grad_u[0], *gG = gflux[0];    // contiguous: row i at 3 i (the sums, local atoms)
-  refresh_inverse_densities();
   const double *inv_rho = inv_rho_.data();
   // settings as locals: the scattered stores of the pair loop could alias members, which the
   // compiler would then reload for every pair
@@ -805,7 +800,6 @@ template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
   const bool ghost_sums = shared_list;    // as in pass A
   const int nacc = ghost_sums ? nlocal + atom->nghost : nlocal;
   std::fill(dudt, dudt + nacc, 0.0);
-  refresh_inverse_densities();
   const double *inv_rho = inv_rho_.data();
   const bool divsum = divergence_sum, harmonic = harmonic_density, aligned = diss_aligned;
   const PairRecord *rec = pairs.data();

@@ -188,8 +188,8 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   std::vector<int> cand_j;        // scratch: the interacting neighbours of one atom
   std::vector<int> pair_first, pair_num;
   std::vector<double> pmass;      // masses of local + ghost atoms, with the pair list
-  std::vector<double> inv_rho_;   // 1/rho of local + ghost atoms (refresh_inverse_densities)
-  void refresh_inverse_densities();
+  std::vector<double> inv_rho_;   // 1/rho of local + ghost atoms, with the pair list
+  void refresh_atom_data();       // pmass and inv_rho_ (and the list's stamps)
   bigint pairs_geometry = -1;     // pair->geometry_evaluations the list was built from
   bigint pairs_step = -1;
   bool lesph = true;
