@@ -6,7 +6,8 @@
 #   BASE_LMP=/path/to/old/lmp bash bench/bench_versions.sh [LMP] [NSTEPS]
 #
 # Environment: BASE_LMP (required), REPEAT (3), RANKS ("1"), REP (2 -> 32768 particles), MPIRUN,
-# SUFFIX (a second comparison kept beside the first: versions_SUFFIX.md, logs_versions_SUFFIX/).
+# SUFFIX (a second comparison kept beside the first: versions_SUFFIX.md, logs_versions_SUFFIX/),
+# ONLY (an extended regex: only the variants whose name matches, e.g. ONLY='^hydro_gdsph').
 # Writes bench/results/versions.md (+ logs): min and median per variant and binary, and the
 # ratio new/base of each.
 set -euo pipefail
@@ -27,6 +28,12 @@ VARIANTS=(
   "diffusion_sph|hypdiff_diffusion.in|-var grad sph -var recon no -var mode hyperbolic"
   "diffusion_parabolic_lesph|hypdiff_diffusion.in|-var grad lesph -var recon no -var mode parabolic"
 )
+if [ -n "${ONLY:-}" ]; then
+  KEEP=()
+  for v in "${VARIANTS[@]}"; do [[ "${v%%|*}" =~ $ONLY ]] && KEEP+=("$v"); done
+  [ "${#KEEP[@]}" -gt 0 ] || { echo "$NAME: ONLY='$ONLY' matches no variant" >&2; exit 1; }
+  VARIANTS=("${KEEP[@]}")
+fi
 LOAD_BEFORE="$(cut -d' ' -f1-3 /proc/loadavg)"
 for np in $RANKS; do
   for r in $(seq 1 "$REPEAT"); do

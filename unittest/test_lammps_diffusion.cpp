@@ -449,7 +449,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadDiffusion{"speed_sound_cold", {"set group all d_u 0.0",
                                           "fix d all hypdiff/diffusion kappa_par 1 speed sound 1 align isotropic",
                                           "run 0 post no"},
-                     "invalid speed"},
+                     "needs u > 0 for speed sound"},
         BadDiffusion{"bad_pairs", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs half"},
                      "auto, full, compact, shared"},
         BadDiffusion{"pairs_shared_no_hydro", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs shared",

@@ -236,6 +236,38 @@ TEST(Hydro, HoldKeepsTheFieldOfAGroupWhileItMoves)
   EXPECT_GT(free_du, 1e-4);    // the others do heat and cool
 }
 
+// the held u stays against the conduction of a diffusion channel too (the channel changes u
+// itself, outside the fluid's KDK: before session 8 it diffused the reservoir of mti case 5),
+// hyperbolic and parabolic with RKL2 stages; the free atoms next to it still conduct to it
+class HoldWithChannel : public ::testing::TestWithParam<const char *> {};
+TEST_P(HoldWithChannel, ReservoirKeepsItsValueAgainstTheDiffusion)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"region slab block INF INF INF INF 4 6 units box", "group res region slab", "neighbor 0.5 bin",
+          "fix fl all hypdiff/fluid integrate yes hold u res",
+          "pair_style hypdiff/hydro neighbors 64 cutoff auto 1.6", "pair_coeff * *",
+          "variable u0 atom 1.0+(x>5)", "set group all d_u v_u0",
+          "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0",
+          std::string("fix cond all hypdiff/diffusion kappa_par 0.5 align isotropic ") + GetParam(),
+          "fix keep all store/state 0 x d_u", "run 20 post no"});
+  auto *keep = l.lmp->modify->get_fix_by_id("keep");
+  ASSERT_NE(keep, nullptr);
+  int flag, cols;
+  const int iu = l.lmp->atom->find_custom("u", flag, cols);
+  const int bit = l.lmp->group->bitmask[l.lmp->group->find("res")];
+  double held_du = 0.0, free_du = 0.0;
+  for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+    const double du = std::fabs(l.lmp->atom->dvector[iu][i] - keep->array_atom[i][1]);
+    if (l.lmp->atom->mask[i] & bit) held_du = std::max(held_du, du);
+    else free_du = std::max(free_du, du);
+  }
+  EXPECT_EQ(held_du, 0.0);
+  EXPECT_GT(free_du, 1e-3);    // the jump conducts in the free atoms
+}
+INSTANTIATE_TEST_SUITE_P(Closures, HoldWithChannel,
+                         ::testing::Values("tau 0.1", "mode parabolic sts rkl2"));
+
 // a point blast on the test glass: the hot centre empties and its h grows past the first
 // cutoff; returns the final positions (by tag) and the cutoff reached
 namespace {

@@ -359,6 +359,9 @@ void FixHypDiffDiffusion::init()
                "hypdiff/fluid static yes) and the hydro's pairs are not computed; use pairs auto, "
                "full or compact", id);
   if (want_shared_pairs()) pair->share_pairs_requested = true;
+  // fix hypdiff/fluid hold <field> group: a reservoir keeps its value against the diffusion too
+  // (it still conducts to its neighbours, whose du/dt is unchanged)
+  held_bits = fluid->held_groupbits(field_name);
 
   int flag, cols;
   // the flux's fix property/atom may have been deleted (unfix) since the last run
@@ -453,7 +456,17 @@ void FixHypDiffDiffusion::evaluate_parameters()
     if (speed_p.sound) {
       // v_i = f c_s,i from the gas's u now (locals; ghosts come by comm below)
       const double *ugas = fluid->u();
-      for (int i = 0; i < nlocal; ++i) tau[i] = speed_p.value * ideal_gas_sound_speed(ugas[i], gamma);
+      tagint badu_atom = 0;
+      double badu = 0.0;
+      for (int i = 0; i < nlocal; ++i) {
+        tau[i] = speed_p.value * ideal_gas_sound_speed(ugas[i], gamma);
+        if ((atom->mask[i] & groupbit) && !(ugas[i] > 0.0) && !badu_atom) badu_atom = atom->tag[i], badu = ugas[i];
+      }
+      // u <= 0 has no sound speed, so no tau: name the cause, not the infinite tau it gives
+      HypDiffUtil::error_if_bad_atom(lmp, badu_atom, badu, "fix hypdiff/diffusion",
+                                     "needs u > 0 for speed sound (tau = kappa/(f c_s)^2; with alpha 0 "
+                                     "nothing damps the undershoots of field-aligned conduction, see "
+                                     "Known limitations in the doc), has u =");
     } else {
       fill(speed_p, tau, 0.0);
     }
@@ -645,13 +658,13 @@ void FixHypDiffDiffusion::ensure_pair_list()
    the parabolic flux G_i = sum_j V_j (u_j - u_i) K_ij . g_ij (K_ij the pair conductivity)
 ------------------------------------------------------------------------- */
 
-void FixHypDiffDiffusion::pass_a(bool with_flux_target)
+void FixHypDiffDiffusion::pass_a(bool with_flux_target, bool with_grad)
 {
-  if (full_pairs) pass_a_pairs<true>(with_flux_target);
-  else pass_a_pairs<false>(with_flux_target);
+  if (full_pairs) pass_a_pairs<true>(with_flux_target, with_grad);
+  else pass_a_pairs<false>(with_flux_target, with_grad);
 }
 
-template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_target)
+template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_target, bool with_grad)
 {
   const double *u = field();
   const double *ugas = fluid->u();
@@ -662,7 +675,7 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
   const int nlocal = atom->nlocal;
   const double a = effective_alpha();
   const bool need_cs = a > 0.0 && speed_rule != SpeedRule::SIGNAL;
-  const bool need_grad = reconstructs();
+  const bool need_grad = with_grad && reconstructs();
   tagint badcs = 0;
   double badu = 0.0;
   double dtmin = std::numeric_limits<double>::infinity();
@@ -876,6 +889,9 @@ template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
     dudt[i] += sum;
   }
   if (ghost_sums) reverse_sums(4);
+  if (held_bits)
+    for (int i = 0; i < nlocal; ++i)
+      if (mask[i] & held_bits) dudt[i] = 0.0;    // explicit and every RKL2 stage keep u^n
   clamp_active += n_active, clamp_zeroed += n_zeroed, clamp_capped += n_capped;
 }
 
@@ -1007,7 +1023,9 @@ void FixHypDiffDiffusion::post_force(int)
     evaluate_parameters();
     build_tensors();
   }
-  pass_a(true);
+  // G of u^{n+1} for the flux kicks; grad u only where the next pass B uses it: in a moving gas
+  // (or after a re-neighbouring) the next post_force recomputes it at the new positions first
+  pass_a(true, fluid->static_particles);
   ++steps_done;
 }
 

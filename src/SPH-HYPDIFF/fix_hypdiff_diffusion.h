@@ -182,6 +182,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   int reverse_fields = 0;          // reverse comm: bit 1 grad u sums, bit 2 G, bit 4 du/dt
+  int held_bits = 0;               // atoms whose field the fluid holds (its hold keyword): du/dt = 0
   std::vector<PairRecord> pairs;   // full
   std::vector<int> pair_j;         // compact
   std::vector<double> pair_w;      // compact: 2 per pair, W'(r, h_i)/r, W'(r, h_j)/r
@@ -214,9 +215,9 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   void build_tensors();
   void build_pair_list();
   void ensure_pair_list();
-  void pass_a(bool with_flux_target);
+  void pass_a(bool with_flux_target, bool with_grad = true);
   void pass_b();
-  template <bool FULL> void pass_a_pairs(bool with_flux_target);
+  template <bool FULL> void pass_a_pairs(bool with_flux_target, bool with_grad);
   template <bool FULL> void pass_b_pairs();
   void kick(double dt_kick);
   double *field() const;

@@ -212,6 +212,14 @@ int FixHypDiffFluid::field_index(const std::string &name) const
   return -1;
 }
 
+int FixHypDiffFluid::held_groupbits(const std::string &name) const
+{
+  int bits = 0;
+  for (const auto &hg : holds)
+    if (hg.first == name) bits |= group->bitmask[hg.second];
+  return bits;
+}
+
 // the custom indices of the state, the KDK copies and every declared field; an internal fix
 // deleted by the user (unfix) is an error naming it at the next init, not a stale index
 void FixHypDiffFluid::resolve_state()

@@ -76,6 +76,9 @@ class FixHypDiffFluid : public Fix {
   double *field_predicted(int k) const;
   double *field_last(int k) const;
   int field_ncomp(int k) const { return fields[k].ncomp; }
+  // the OR of the group bits that hold the field NAME (hold NAME group-ID), 0 if none: a physics
+  // style that changes the field itself (fix hypdiff/diffusion on u) leaves these atoms alone too
+  int held_groupbits(const std::string &name) const;
   // the adiabatic index of the gas (from the physics style that defines it), 0 if none
   double gas_gamma() const;
   // Re-resolves the custom indices of d_u d_rho d_h, of the KDK copies and of every declared
