@@ -13,6 +13,7 @@ the Orszag-Tang vortex to t = 0.5 (the divergence error, lower with cleaning). T
 nx 8 (LESPH + recon against SPH, ~1 min), last the thermal mode with hydro + conduction (decay rate
 against its dispersion relation, three methods, ~5 s).
 """
+import math
 import os
 import subprocess
 import sys
@@ -134,11 +135,17 @@ def mti(lmp, ex):
         print(f"mti nx=8 {gradient} recon {recon}: E_kin(0.6 t_b)/E_kin(0) {res[gradient + recon][0]:.3f}, "
               f"<B_z^2/B^2> {res[gradient + recon][1]:.4f}")
     (el, bl), (es, bs), (esr, bsr) = res["lesphyes"], res["sphno"], res["sphyes"]
-    # measured: LESPH + recon 1.17 / 0.063; SPH 0.56 / 0.0016; SPH + recon 0.55 / 0.0022
-    check(el > 0.95, f"mti nx=8 LESPH + recon keeps the seed: E_kin ratio {el:.3f} > 0.95")
+    # The growth rate held in a band: the mean rate of E_kin(band) over the run, ln(E(0.6)/E(0))/0.6
+    # t_buoy (a least-squares rate is meaningless at this size: r^2 < 0.5, the E_kin history is not
+    # exponential over 0.6 t_buoy). Measured: LESPH + recon +0.26 (ratio 1.17, <B_z^2/B^2> 0.063),
+    # SPH -0.97 (0.56, 0.0016), SPH + recon -0.99 (0.55, 0.0022). Bands: +-0.25 around LESPH's, and
+    # SPH's below zero by at least 0.6 (the paper's ordering: SPH's dissipation damps the seed).
+    tspan = 0.6
+    rl, rs, rsr = (math.log(e) / tspan for e in (el, es, esr))
+    check(0.0 < rl < 0.5, f"mti nx=8 LESPH + recon: mean E_kin rate {rl:+.3f}/t_buoy in (0, 0.5)")
     check(bl > 0.045, f"mti nx=8 LESPH + recon turns the field: <B_z^2/B^2> {bl:.4f} > 0.045")
-    for name, e, b in (("SPH", es, bs), ("SPH + recon", esr, bsr)):
-        check(e < 0.7, f"mti nx=8 {name} damps the seed: E_kin ratio {e:.3f} < 0.7")
+    for name, r, b in (("SPH", rs, bs), ("SPH + recon", rsr, bsr)):
+        check(-1.5 < r < -0.6, f"mti nx=8 {name} damps the seed: mean E_kin rate {r:+.3f}/t_buoy in (-1.5, -0.6)")
         check(b < 0.2 * bl, f"mti nx=8 {name}: <B_z^2/B^2> {b:.4f} < 0.2 x LESPH's {bl:.4f}")
     print(f"MTI checks: {time.monotonic() - t0:.1f} s")
 

@@ -13,6 +13,12 @@ against the local linear theory of tools/mti/mti_linear.py for the seed's k_x (k
 control's: the instability's own signal (linear theory: exp(1.60 t/t_buoy) for a pure mode).
 quick: nx 8 (and what --nx adds) to 0.6 t_buoy, ~1.5 min for nx 8 on 2 cores; full: nx 16, 32, 64
 to 4 t_buoy (nx 64 is the paper's size: days here). Writes <out>/mti_report.md and mti_error.png.
+
+long: runs nothing; reads the published long runs (examples/mti/results/long_runs.json: the
+histories of runs too long for a report run here, made in pieces from restarts) and writes the same
+table for them, with the growth measured two ways: the rate of E_kin(band) itself over [t1, end],
+and the rate of E_kin over the isotropic control's (case 5), which takes out a damping common to
+both. Wall time is the run's CPU time per t_buoy on one core (from its logs, in the manifest).
 """
 import argparse
 import math
@@ -52,9 +58,85 @@ def run_one(lmp, out, nx, tend, label, settings):
     return dict(label=label, nx=nx, tag=tag, wall=wall, hist=os.path.join(out, tag + ".hist"))
 
 
+def theory_rate():
+    """2 sigma t_buoy of the seed's mode (k_x = 2 pi/L, k_z = pi/L, kappa 1e-3, L = 0.1)."""
+    L = 0.1
+    return 2.0 * growth_rate(2 * math.pi / L, math.pi / L, 1e-3) * math.sqrt(3.0)
+
+
+def long_report(args):
+    import json
+    import numpy as np
+    manifest = os.path.join(MTI, "results", "long_runs.json")
+    with open(manifest) as f:
+        man = json.load(f)
+    folder = os.path.dirname(manifest)
+    theory = theory_rate()
+    ctrl = load(os.path.join(folder, man["control"]))
+    t1 = man.get("t1", 1.25)
+    rows = []
+    for r in man["runs"]:
+        d = load(os.path.join(folder, r["hist"]))
+        t_end = d[-1, 0]
+        rate, r2 = fit(d, t1, t_end)
+        tc = min(t_end, ctrl[-1, 0])
+        tt = d[:, 0][(d[:, 0] >= man.get("ratio_t1", 0.75)) & (d[:, 0] <= tc)]
+        ratio_rate = float("nan")
+        if len(tt) >= 3 and r["hist"] != man["control"]:
+            ratio = np.interp(tt, d[:, 0], d[:, 2]) / np.interp(tt, ctrl[:, 0], ctrl[:, 2])
+            ratio_rate = np.polyfit(tt, np.log(ratio), 1)[0]
+        rows.append(dict(r, t_end=t_end, rate=rate, r2=r2, ratio_rate=ratio_rate, tc=tc, e0=d[0, 2],
+                         e_end=d[-1, 2], bz2=d[-1, 4], bz2_max=d[:, 4].max(), dT=d[-1, 5], d=d))
+    lines = ["# MTI: the long runs (nx %s), growth rate against wall time" % ", ".join(sorted({str(r["nx"]) for r in rows})), "",
+             "Produced by `/usr/bin/python3 tools/report/mti_report.py --mode long` from the histories in "
+             "examples/mti/results/ (manifest long_runs.json; %s). Linear theory for the seed (k_x = 2 pi/L, "
+             "k_z = pi/L, kappa 1e-3): 2 sigma t_buoy = %.3f (tools/mti/mti_linear.py). E_kin rate: fit of "
+             "ln E_kin(band) over %.2f t_buoy to the run's end; ratio rate: fit of ln(E_kin/E_kin of the "
+             "isotropic control) over %.2f t_buoy to the end of the shorter run." % (
+                 man.get("note", ""), theory, t1, man.get("ratio_t1", 0.75)), "",
+             "| run | nx | particles | t_end (t_buoy) | core time per t_buoy (s) | E_kin rate | error vs theory | "
+             "ratio rate (to) | error vs theory | E_kin end / start | <B_z^2/B^2> end (max) | band contrast end |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        rr = ("%.2f (%.2f)" % (r["ratio_rate"], r["tc"])) if r["ratio_rate"] == r["ratio_rate"] else "control"
+        re = ("%.2f" % (abs(r["ratio_rate"] - theory) / theory)) if r["ratio_rate"] == r["ratio_rate"] else "-"
+        lines.append("| %s | %d | %d | %.2f | %.0f | %+.2f | %.2f | %s | %s | %.3f | %.3f (%.3f) | %.3f |" % (
+            r["label"], r["nx"], 16 * r["nx"] * r["nx"] * 9 // 4, r["t_end"], r["core_s_per_tbuoy"], r["rate"],
+            abs(r["rate"] - theory) / theory, rr, re, r["e_end"] / r["e0"], r["bz2"], r["bz2_max"], r["dT"]))
+    lines += ["", "What the numbers mean: examples/mti/README.md (\"nx 32\" paragraphs)."]
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
+        for r in rows:
+            d = r["d"]
+            ax[0].semilogy(d[:, 0], d[:, 2], label=r["label"])
+            ax[1].plot(d[:, 0], d[:, 4], label=r["label"])
+            ax[2].plot(d[:, 0], d[:, 5], label=r["label"])
+        t = np.linspace(0, max(r["t_end"] for r in rows), 50)
+        e1 = np.interp(1.0, rows[0]["d"][:, 0], rows[0]["d"][:, 2])
+        ax[0].semilogy(t, e1 * np.exp(theory * (t - 1.0)), "k:", label="linear theory exp(%.2f t/t_buoy)" % theory)
+        ax[0].set_ylabel("<E_kin> band / (rho0 c_s0^2)")
+        ax[1].set_ylabel("<B_z^2/B^2> band")
+        ax[2].set_ylabel("band temperature contrast (1 = initial)")
+        for a in ax:
+            a.set_xlabel("t / t_buoy")
+        ax[0].legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(args.out, "mti_long.png"), dpi=110)
+        lines += ["", "![E_kin, <B_z^2/B^2> and the band contrast of the long runs](mti_long.png)"]
+    except ImportError:
+        pass
+    with open(os.path.join(args.out, "mti_report.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    print("wrote %s" % os.path.join(args.out, "mti_report.md"))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--mode", choices=("quick", "full"), default="quick")
+    ap.add_argument("--mode", choices=("quick", "full", "long"), default="quick")
     ap.add_argument("--nx", default=None, help="comma list (default: quick 8, full 16,32,64)")
     ap.add_argument("--tend", type=float, default=None, help="t_buoy (default: quick 0.6, full 4)")
     ap.add_argument("--t1", type=float, default=0.17)
@@ -62,12 +144,15 @@ def main():
     ap.add_argument("--lmp", default=os.path.join(REPO, "build", "lmp"))
     ap.add_argument("--out", default=os.path.join(REPO, "report", "out_mti"))
     args = ap.parse_args()
+    args.out = os.path.abspath(args.out)    # the runs' working folder is examples/mti
+    if args.mode == "long":
+        os.makedirs(args.out, exist_ok=True)
+        return long_report(args)
     nxs = [int(x) for x in (args.nx or ("8" if args.mode == "quick" else "16,32,64")).split(",")]
     tend = args.tend or (0.6 if args.mode == "quick" else 4.0)
     os.makedirs(args.out, exist_ok=True)
     lmp = os.path.abspath(args.lmp)
-    L = 0.1
-    theory = 2.0 * growth_rate(2 * math.pi / L, math.pi / L, 1e-3) * math.sqrt(3.0)
+    theory = theory_rate()
     t0 = time.monotonic()
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futs = [pool.submit(run_one, lmp, args.out, nx, tend, lab, st) for nx in nxs for lab, st in VARIANTS]

@@ -153,6 +153,14 @@ def write(sweep, out):
                  "stages and the closure error is acceptable.")
     L.append("")
     L.append("![error vs time](which_method.png)\n")
+    # the MTI with strong conduction (tools/report/mti_methods.py writes mti_methods.md here)
+    mti = os.path.join(out, "mti_methods.md")
+    if os.path.exists(mti):
+        with open(mti) as fh:
+            body = fh.read().split("\n", 1)[1]
+        L.append("## The MTI with strong conduction: the same three methods where the parabolic step is far "
+                 "below the hydro's")
+        L.append(body.strip() + "\n")
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "README.md"), "w") as fh:
         fh.write("\n".join(L) + "\n")
