@@ -61,6 +61,9 @@ add_test(NAME thermal_mode_theory COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_D
 # the report's "which method when" section builds from the committed sweep (into the build folder)
 add_test(NAME which_method_report COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/report/which_method.py
          --out ${CMAKE_BINARY_DIR}/unittest/which_method)
+# the MTI report's long runs build from the committed nx 32 histories (examples/mti/results)
+add_test(NAME mti_long_report COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/report/mti_report.py
+         --mode long --out ${CMAKE_BINARY_DIR}/unittest/mti_long)
 
 # SPH_HYPDIFF_ARCH: the tests' Eigen code with the same instruction set as the package's
 if(SPH_HYPDIFF_ARCH)

@@ -205,9 +205,14 @@ TEST(Hydro, FrozenParticlesNeitherMoveNorHeat)
   EXPECT_EQ(dmax, 0.0);
 }
 
-// hold u GROUP: the group's atoms move but keep u (a heat reservoir: examples/mti case 5); the
-// other atoms heat and cool as before, bit for bit the same as far as the held u reaches them
-TEST(Hydro, HoldKeepsTheFieldOfAGroupWhileItMoves)
+// hold u GROUP on the test glass: a slab 4 < z < 6 held while a shear moves it through a jump of
+// u at x = 5, 20 steps (with the extra commands, e.g. a conduction channel); the largest change
+// of u of the held and of the free atoms and the largest x move of the held ones
+namespace {
+struct HoldResult {
+  double held_du = 0.0, held_dx = 0.0, free_du = 0.0;
+};
+HoldResult run_hold(const std::vector<std::string> &extra)
 {
   Lmp l;
   read_glass(l);
@@ -215,55 +220,47 @@ TEST(Hydro, HoldKeepsTheFieldOfAGroupWhileItMoves)
           "fix fl all hypdiff/fluid integrate yes hold u res",
           "pair_style hypdiff/hydro neighbors 64 cutoff auto 1.6", "pair_coeff * *",
           "variable u0 atom 1.0+(x>5)", "set group all d_u v_u0",
-          "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0",
-          "fix keep all store/state 0 x d_u", "run 20 post no"});
+          "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0"});
+  l.cmds(extra);
+  l.cmds({"fix keep all store/state 0 x d_u", "run 20 post no"});
+  HoldResult r;
   auto *keep = l.lmp->modify->get_fix_by_id("keep");
-  ASSERT_NE(keep, nullptr);
+  if (!keep) return r;
   int flag, cols;
   const int iu = l.lmp->atom->find_custom("u", flag, cols);
   const int bit = l.lmp->group->bitmask[l.lmp->group->find("res")];
-  double held_du = 0.0, held_dx = 0.0, free_du = 0.0;
   for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
     const double du = std::fabs(l.lmp->atom->dvector[iu][i] - keep->array_atom[i][1]);
     if (l.lmp->atom->mask[i] & bit) {
-      held_du = std::max(held_du, du);
-      held_dx = std::max(held_dx, std::fabs(l.lmp->atom->x[i][0] - keep->array_atom[i][0]));
+      r.held_du = std::max(r.held_du, du);
+      r.held_dx = std::max(r.held_dx, std::fabs(l.lmp->atom->x[i][0] - keep->array_atom[i][0]));
     } else
-      free_du = std::max(free_du, du);
+      r.free_du = std::max(r.free_du, du);
   }
-  EXPECT_EQ(held_du, 0.0);
-  EXPECT_GT(held_dx, 1e-3);    // they move
-  EXPECT_GT(free_du, 1e-4);    // the others do heat and cool
+  return r;
+}
+}    // namespace
+
+// the group's atoms move but keep u (a heat reservoir: examples/mti case 5); the other atoms
+// heat and cool as before
+TEST(Hydro, HoldKeepsTheFieldOfAGroupWhileItMoves)
+{
+  const HoldResult r = run_hold({});
+  EXPECT_EQ(r.held_du, 0.0);
+  EXPECT_GT(r.held_dx, 1e-3);    // they move
+  EXPECT_GT(r.free_du, 1e-4);    // the others do heat and cool
 }
 
 // the held u stays against the conduction of a diffusion channel too (the channel changes u
-// itself, outside the fluid's KDK: before session 8 it diffused the reservoir of mti case 5),
-// hyperbolic and parabolic with RKL2 stages; the free atoms next to it still conduct to it
+// itself, outside the fluid's KDK: before session 8 it diffused the reservoir of mti case 5, by
+// 0.55 here), hyperbolic and parabolic with RKL2 stages; the free atoms still conduct
 class HoldWithChannel : public ::testing::TestWithParam<const char *> {};
 TEST_P(HoldWithChannel, ReservoirKeepsItsValueAgainstTheDiffusion)
 {
-  Lmp l;
-  read_glass(l);
-  l.cmds({"region slab block INF INF INF INF 4 6 units box", "group res region slab", "neighbor 0.5 bin",
-          "fix fl all hypdiff/fluid integrate yes hold u res",
-          "pair_style hypdiff/hydro neighbors 64 cutoff auto 1.6", "pair_coeff * *",
-          "variable u0 atom 1.0+(x>5)", "set group all d_u v_u0",
-          "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0",
-          std::string("fix cond all hypdiff/diffusion kappa_par 0.5 align isotropic ") + GetParam(),
-          "fix keep all store/state 0 x d_u", "run 20 post no"});
-  auto *keep = l.lmp->modify->get_fix_by_id("keep");
-  ASSERT_NE(keep, nullptr);
-  int flag, cols;
-  const int iu = l.lmp->atom->find_custom("u", flag, cols);
-  const int bit = l.lmp->group->bitmask[l.lmp->group->find("res")];
-  double held_du = 0.0, free_du = 0.0;
-  for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
-    const double du = std::fabs(l.lmp->atom->dvector[iu][i] - keep->array_atom[i][1]);
-    if (l.lmp->atom->mask[i] & bit) held_du = std::max(held_du, du);
-    else free_du = std::max(free_du, du);
-  }
-  EXPECT_EQ(held_du, 0.0);
-  EXPECT_GT(free_du, 1e-3);    // the jump conducts in the free atoms
+  const HoldResult r = run_hold({std::string("fix cond all hypdiff/diffusion kappa_par 0.5 align isotropic ") + GetParam()});
+  EXPECT_EQ(r.held_du, 0.0);
+  EXPECT_GT(r.held_dx, 1e-3);
+  EXPECT_GT(r.free_du, 1e-3);    // the jump conducts in the free atoms
 }
 INSTANTIATE_TEST_SUITE_P(Closures, HoldWithChannel,
                          ::testing::Values("tau 0.1", "mode parabolic sts rkl2"));

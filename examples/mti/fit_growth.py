@@ -35,6 +35,33 @@ def fit(d, t1, t2, col=2):
     return p[0], r2
 
 
+def plot_histories(series, png, refs=(), clip=False):
+    """The three panels of an MTI history against t/t_buoy: E_kin(band) on a log axis (with the
+    reference curves refs = [(t, E, style, label)]), <B_z^2/B^2> and the band's temperature
+    contrast; series = [(label, history)]. Raises ImportError without matplotlib."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
+    for label, d in series:
+        ax[0].semilogy(d[:, 0], d[:, 2], label=label)
+        ax[1].plot(d[:, 0], d[:, 4], label=label)
+        ax[2].plot(d[:, 0], d[:, 5], label=label)
+    for t, e, style, label in refs:
+        ax[0].semilogy(t, e, style, label=label)
+    if clip:    # the references must not stretch the E_kin axis
+        ax[0].set_ylim(min(d[:, 2].min() for _, d in series) / 3, max(d[:, 2].max() for _, d in series) * 3)
+    ax[0].set_ylabel("<E_kin> band / (rho0 c_s0^2)")
+    ax[1].set_ylabel("<B_z^2/B^2> band")
+    ax[2].set_ylabel("band temperature contrast (1 = initial)")
+    for a in ax:
+        a.set_xlabel("t / t_buoy")
+    ax[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("hist", nargs="+")
@@ -79,28 +106,12 @@ def main():
                 print(f"RATIO tag={tag} window={args.t1:g}-{min(args.t2, t_end):.3f} ratio_rate={slope:.4f} "
                       f"(d ln(E/E_control)/d(t/t_buoy); linear theory 2 sigma t_buoy, tools/mti/mti_linear.py)")
     if args.png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
-        for tag, d, rate in rows:
-            ax[0].semilogy(d[:, 0], d[:, 2], label=f"{tag} ({rate:.2f})")
-            ax[1].plot(d[:, 0], d[:, 4], label=tag)
-            ax[2].plot(d[:, 0], d[:, 5], label=tag)
         t = np.linspace(0, max(r[1][-1, 0] for r in rows), 50)
         e0 = rows[0][1][0, 2]
-        ax[0].semilogy(t, e0 * np.exp(2 * t), "k--", label="exp(2 t/t_buoy)")
+        refs = [(t, e0 * np.exp(2 * t), "k--", "exp(2 t/t_buoy)")]
         if args.linear:
-            ax[0].semilogy(t, e0 * np.exp(args.linear * t), "k:", label=f"linear theory exp({args.linear:g} t/t_buoy)")
-        ax[0].set_ylim(min(r[1][:, 2].min() for r in rows) / 3, max(r[1][:, 2].max() for r in rows) * 3)
-        ax[0].set_ylabel("<E_kin> band / (rho0 c_s0^2)")
-        ax[1].set_ylabel("<B_z^2/B^2> band")
-        ax[2].set_ylabel("band temperature contrast (1 = initial)")
-        for a in ax:
-            a.set_xlabel("t / t_buoy")
-        ax[0].legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(args.png, dpi=110)
+            refs.append((t, e0 * np.exp(args.linear * t), "k:", f"linear theory exp({args.linear:g} t/t_buoy)"))
+        plot_histories([(f"{tag} ({rate:.2f})", d) for tag, d, rate in rows], args.png, refs, clip=True)
         print(f"wrote {args.png}")
 
 

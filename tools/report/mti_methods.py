@@ -40,9 +40,10 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 MTI = os.path.join(REPO, "examples", "mti")
 sys.path.insert(0, MTI)
 sys.path.insert(0, os.path.join(REPO, "tools", "mti"))
-from fit_growth import fit, load          # noqa: E402
+from fit_growth import fit, load, plot_histories    # noqa: E402
 from mti_linear import growth_rate        # noqa: E402
 import numpy as np                        # noqa: E402
+from mti_report import write_report       # noqa: E402  (tools/report, this script's folder)
 
 METHODS = [  # label, tag, -var settings, may stop (a finding, not a failure of the report)
     ("hyperbolic, speed sound 1", "hyp_sound1", {"method": "hyperbolic", "speed": 1}, False),
@@ -173,30 +174,13 @@ def main():
               "ratio of the hydro step to the parabolic limit (>= 10 is the regime issue 12 asks for).", "",
               "What the numbers mean: report/which_method/README.md."]
     try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
-        for r in runs:
-            tail = ("stopped at %.2f" % r["d"][-1, 0]) if "failed" in r else ("%.0f s CPU" % r["cpu"])
-            ax[0].semilogy(r["d"][:, 0], r["d"][:, 2], label="%s (%s)" % (r["label"], tail))
-            ax[1].plot(r["d"][:, 0], r["d"][:, 4], label=r["label"])
-            ax[2].plot(r["d"][:, 0], r["d"][:, 5], label=r["label"])
-        ax[0].set_ylabel("<E_kin> band / (rho0 c_s0^2)")
-        ax[1].set_ylabel("<B_z^2/B^2> band")
-        ax[2].set_ylabel("band temperature contrast (1 = initial)")
-        for a in ax:
-            a.set_xlabel("t / t_buoy")
-        ax[0].legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(os.path.join(args.out, "mti_methods.png"), dpi=110)
+        plot_histories([("%s (%s)" % (r["label"], ("stopped at %.2f" % r["d"][-1, 0]) if "failed" in r
+                                      else ("%.0f s CPU" % r["cpu"])), r["d"]) for r in runs],
+                       os.path.join(args.out, "mti_methods.png"))
         lines += ["", "![E_kin, <B_z^2/B^2> and the band contrast of the runs](mti_methods.png)"]
     except ImportError:
         pass
-    with open(os.path.join(args.out, "mti_methods.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
-    print("wrote %s" % os.path.join(args.out, "mti_methods.md"))
+    write_report(os.path.join(args.out, "mti_methods.md"), lines)
     if args.copy_to:
         os.makedirs(args.copy_to, exist_ok=True)
         for name in ("mti_methods.md", "mti_methods.png"):

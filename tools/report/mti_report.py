@@ -32,7 +32,7 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 MTI = os.path.join(REPO, "examples", "mti")
 sys.path.insert(0, MTI)
 sys.path.insert(0, os.path.join(REPO, "tools", "mti"))
-from fit_growth import fit, load          # noqa: E402
+from fit_growth import fit, load, plot_histories    # noqa: E402
 from mti_linear import growth_rate        # noqa: E402
 
 VARIANTS = [  # label, -var settings
@@ -58,6 +58,14 @@ def run_one(lmp, out, nx, tend, label, settings):
     return dict(label=label, nx=nx, tag=tag, wall=wall, hist=os.path.join(out, tag + ".hist"))
 
 
+def write_report(path, lines):
+    """The markdown lines to path, and to the screen."""
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    print("wrote %s" % path)
+
+
 def theory_rate():
     """2 sigma t_buoy of the seed's mode (k_x = 2 pi/L, k_z = pi/L, kappa 1e-3, L = 0.1)."""
     L = 0.1
@@ -78,14 +86,18 @@ def long_report(args):
     for r in man["runs"]:
         d = load(os.path.join(folder, r["hist"]))
         t_end = d[-1, 0]
-        rate, r2 = fit(d, t1, t_end)
+        # a run that ended before t1 (SPH: its seed is gone by then) is fitted over what it ran
+        w1 = t1 if t_end > t1 + 0.25 else 0.0
+        rate, r2 = fit(d, w1, t_end)
         tc = min(t_end, ctrl[-1, 0])
         tt = d[:, 0][(d[:, 0] >= man.get("ratio_t1", 0.75)) & (d[:, 0] <= tc)]
         ratio_rate = float("nan")
-        if len(tt) >= 3 and r["hist"] != man["control"]:
+        is_control = r["hist"] == man["control"] or r.get("control", False)
+        if len(tt) >= 3 and not is_control:
             ratio = np.interp(tt, d[:, 0], d[:, 2]) / np.interp(tt, ctrl[:, 0], ctrl[:, 2])
             ratio_rate = np.polyfit(tt, np.log(ratio), 1)[0]
-        rows.append(dict(r, t_end=t_end, rate=rate, r2=r2, ratio_rate=ratio_rate, tc=tc, e0=d[0, 2],
+        rows.append(dict(r, t_end=t_end, w1=w1, rate=rate, r2=r2, ratio_rate=ratio_rate, tc=tc, e0=d[0, 2],
+                         is_control=is_control,
                          e_end=d[-1, 2], bz2=d[-1, 4], bz2_max=d[:, 4].max(), dT=d[-1, 5], d=d))
     lines = ["# MTI: the long runs (nx %s), growth rate against wall time" % ", ".join(sorted({str(r["nx"]) for r in rows})), "",
              "Produced by `/usr/bin/python3 tools/report/mti_report.py --mode long` from the histories in "
@@ -94,44 +106,27 @@ def long_report(args):
              "ln E_kin(band) over %.2f t_buoy to the run's end; ratio rate: fit of ln(E_kin/E_kin of the "
              "isotropic control) over %.2f t_buoy to the end of the shorter run." % (
                  man.get("note", ""), theory, t1, man.get("ratio_t1", 0.75)), "",
-             "| run | nx | particles | t_end (t_buoy) | core time per t_buoy (s) | E_kin rate | error vs theory | "
+             "| run | nx | particles | t_end (t_buoy) | core time per t_buoy (s) | E_kin rate (window) | error vs theory | "
              "ratio rate (to) | error vs theory | E_kin end / start | <B_z^2/B^2> end (max) | band contrast end |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        rr = ("%.2f (%.2f)" % (r["ratio_rate"], r["tc"])) if r["ratio_rate"] == r["ratio_rate"] else "control"
-        re = ("%.2f" % (abs(r["ratio_rate"] - theory) / theory)) if r["ratio_rate"] == r["ratio_rate"] else "-"
-        lines.append("| %s | %d | %d | %.2f | %.0f | %+.2f | %.2f | %s | %s | %.3f | %.3f (%.3f) | %.3f |" % (
+        has = r["ratio_rate"] == r["ratio_rate"]
+        rr = ("%.2f (%.2f)" % (r["ratio_rate"], r["tc"])) if has else ("control" if r["is_control"] else "ends before %.2f" % man.get("ratio_t1", 0.75))
+        re = ("%.2f" % (abs(r["ratio_rate"] - theory) / theory)) if has else "-"
+        lines.append("| %s | %d | %d | %.2f | %.0f | %+.2f (%.2f-%.2f) | %.2f | %s | %s | %.3g | %.3f (%.3f) | %.3f |" % (
             r["label"], r["nx"], 16 * r["nx"] * r["nx"] * 9 // 4, r["t_end"], r["core_s_per_tbuoy"], r["rate"],
-            abs(r["rate"] - theory) / theory, rr, re, r["e_end"] / r["e0"], r["bz2"], r["bz2_max"], r["dT"]))
+            r["w1"], r["t_end"], abs(r["rate"] - theory) / theory, rr, re, r["e_end"] / r["e0"], r["bz2"],
+            r["bz2_max"], r["dT"]))
     lines += ["", "What the numbers mean: examples/mti/README.md (\"nx 32\" paragraphs)."]
     try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
-        for r in rows:
-            d = r["d"]
-            ax[0].semilogy(d[:, 0], d[:, 2], label=r["label"])
-            ax[1].plot(d[:, 0], d[:, 4], label=r["label"])
-            ax[2].plot(d[:, 0], d[:, 5], label=r["label"])
         t = np.linspace(0, max(r["t_end"] for r in rows), 50)
         e1 = np.interp(1.0, rows[0]["d"][:, 0], rows[0]["d"][:, 2])
-        ax[0].semilogy(t, e1 * np.exp(theory * (t - 1.0)), "k:", label="linear theory exp(%.2f t/t_buoy)" % theory)
-        ax[0].set_ylabel("<E_kin> band / (rho0 c_s0^2)")
-        ax[1].set_ylabel("<B_z^2/B^2> band")
-        ax[2].set_ylabel("band temperature contrast (1 = initial)")
-        for a in ax:
-            a.set_xlabel("t / t_buoy")
-        ax[0].legend(fontsize=7)
-        fig.tight_layout()
-        fig.savefig(os.path.join(args.out, "mti_long.png"), dpi=110)
+        plot_histories([(r["label"], r["d"]) for r in rows], os.path.join(args.out, "mti_long.png"),
+                       [(t, e1 * np.exp(theory * (t - 1.0)), "k:", "linear theory exp(%.2f t/t_buoy)" % theory)])
         lines += ["", "![E_kin, <B_z^2/B^2> and the band contrast of the long runs](mti_long.png)"]
     except ImportError:
         pass
-    with open(os.path.join(args.out, "mti_report.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
-    print("wrote %s" % os.path.join(args.out, "mti_report.md"))
+    write_report(os.path.join(args.out, "mti_report.md"), lines)
 
 
 def main():
@@ -202,10 +197,7 @@ def main():
         lines.append("![growth-rate error against wall time](mti_error.png)")
     except ImportError:
         pass
-    with open(os.path.join(args.out, "mti_report.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
-    print("wrote %s" % os.path.join(args.out, "mti_report.md"))
+    write_report(os.path.join(args.out, "mti_report.md"), lines)
 
 
 if __name__ == "__main__":
