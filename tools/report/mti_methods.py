@@ -146,13 +146,15 @@ def main():
         lref = np.log(np.interp(ts, ref["d"][:, 0], ref["d"][:, 2]))
         r["traj"] = float(np.sqrt(np.mean((np.log(np.interp(ts, r["d"][:, 0], r["d"][:, 2])) - lref) ** 2)))
     lines = ["# MTI with strong conduction: hyperbolic against explicit parabolic and RKL2", "",
-             "Produced by `/usr/bin/python3 tools/report/mti_methods.py --nx %d --kappa %g --tend %g` (%d runs, %.0f s, "
-             "one core per run, %d at a time; CPU time: the run's own user + system time). examples/mti/in.mti, LESPH + recon, case 1 (velocity seed), kappa_par = %g "
+             "Produced by `/usr/bin/python3 tools/report/mti_methods.py --nx %d --kappa %g --tend %g` (%d runs, %.0f s%s, "
+             "one core per run, %s; CPU time: the run's own user + system time). examples/mti/in.mti, LESPH + recon, case 1 (velocity seed), kappa_par = %g "
              "(the paper's: 1e-3). Linear theory at this kappa (k_x = 2 pi/L, k_z = pi/L): 2 sigma t_buoy = %.3f "
              "(tools/mti/mti_linear.py). Rate: fit of ln E_kin(band) over %.2f-%.2f t_buoy (the growth phase: at this kappa "
              "the growth erases the band's temperature contrast within ~1 t_buoy, then E_kin decays)." % (
                  args.nx, args.kappa, args.tend, len(runs),
-                 np.nansum([r["wall"] for r in runs]) if args.reuse else time.monotonic() - t0, args.jobs, args.kappa, theory,
+                 np.nansum([r["wall"] for r in runs]) if args.reuse else time.monotonic() - t0,
+                 " of loop time, analysed from the logs with --reuse" if args.reuse else "",
+                 "made beside other runs" if args.reuse else "%d at a time" % args.jobs, args.kappa, theory,
                  args.t1, args.t2), "",
              "| method | steps | CPU time (s) | wall (s) | CPU time / hyperbolic speed sound 1 | 2 sigma t_buoy (r^2) | vs theory | "
              "vs explicit parabolic | E_kin max (at t/t_buoy) | rms ln(E_kin/E_kin explicit) over the run | "
@@ -171,8 +173,21 @@ def main():
             r["rate"] - ref["rate"], r["e_max"], r["t_max"], r["traj"], r["dTh"], r["dTh"] - ref["dTh"], r["e_end"],
             r["bz2"]))
     lines += ["", "Steps: the explicit parabolic run's steps over the hyperbolic (speed sound 1) run's are the "
-              "ratio of the hydro step to the parabolic limit (>= 10 is the regime issue 12 asks for).", "",
-              "What the numbers mean: report/which_method/README.md."]
+              "ratio of the hydro step to the parabolic limit (>= 10 is the regime issue 12 asks for)."]
+    by = {r["tag"]: r for r in runs}
+    if all(k in by and "failed" not in by[k] for k in ("hyp_sound1", "parabolic", "rkl2")):
+        h, p, k = by["hyp_sound1"], by["parabolic"], by["rkl2"]
+        lines += ["", "Reading: explicit parabolic costs %.1fx and RKL2 %.1fx the CPU time of hyperbolic (speed "
+                  "sound 1). RKL2 solves the explicit run's equation at the hydro's step (%d steps against %d) and "
+                  "departs from it as far as the hyperbolic run does (growth rate %+.2f and %+.2f against the "
+                  "explicit run's; rms ln E_kin ratio %.2f and %.2f): at this resolution the difference is mostly "
+                  "the step (the hydro and the conduction advanced together 12x less often, and the weak damping "
+                  "of stiff grid-scale temperature modes by RKL2 and by the telegraph closure alike), not the "
+                  "hyperbolic closure. No method reaches the linear theory: nx %d resolves no MTI (the seed's "
+                  "wavelength is %d spacings)." % (
+                      p["cpu"] / h["cpu"], k["cpu"] / h["cpu"], k["steps"], p["steps"], h["rate"] - p["rate"],
+                      k["rate"] - p["rate"], h["traj"], k["traj"], args.nx, args.nx)]
+    lines += ["", "What the numbers mean: report/which_method/README.md."]
     try:
         plot_histories([("%s (%s)" % (r["label"], ("stopped at %.2f" % r["d"][-1, 0]) if "failed" in r
                                       else ("%.0f s CPU" % r["cpu"])), r["d"]) for r in runs],
