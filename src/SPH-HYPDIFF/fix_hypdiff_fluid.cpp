@@ -323,19 +323,18 @@ void FixHypDiffFluid::init()
   // the engine's init_one calls (after its init_style) tell which type pairs reach it
   if (auto *pair = HypDiffUtil::engine(lmp)) pair->check_type_coverage();
   collect_physics();
-  // hold NAME group: resolve the names now that every style has declared its fields
-  hold_bits.assign(fields.size(), 0);
+  // hold NAME group: check the names now that every style has declared its fields; the bits
+  // per field are the ones fix hypdiff/diffusion also asks for (held_groupbits)
   for (const auto &hg : holds) {
-    size_t k = 0;
-    while (k < fields.size() && fields[k].name != hg.first) ++k;
-    if (k == fields.size()) {
+    if (field_index(hg.first) < 0) {
       std::string names;
       for (const auto &fd : fields) names += (names.empty() ? "" : ", ") + fd.name;
       error->all(FLERR, "fix hypdiff/fluid {} hold {}: not a field this fluid evolves (declared: {})", id,
                  hg.first, names);
     }
-    hold_bits[k] |= group->bitmask[hg.second];
   }
+  hold_bits.resize(fields.size());
+  for (size_t k = 0; k < fields.size(); ++k) hold_bits[k] = held_groupbits(fields[k].name);
   if (integrate) {
     // The force pass uses the predicted v and fields of the step. At the start of a run they are
     // kept where v and every field are still exactly what the last step left (a continued run,
