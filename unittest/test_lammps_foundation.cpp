@@ -272,6 +272,46 @@ TEST(StaticMode, GeometryComputedOncePerRun)
   }
 }
 
+// Static runs release the engine's own-support list after the geometry pass (issue 12: a third
+// of a static diffusion run's memory) unless a gradient compute asks for it; a compute defined
+// later gets the same gradients to the bit (the next setup evaluates the supports again).
+TEST(StaticMode, SupportListReleasedUnlessAGradientAsks)
+{
+  auto scene = [](Lmp &l) {
+    read_glass(l);
+    l.cmds({"fix fl all hypdiff/fluid static yes",
+            "pair_style hypdiff kernel wendland/c4 neighbors 64 gradient lesph", "pair_coeff * *",
+            "variable lin atom 2*x-3*y+0.5*z+10+sin(x)", "set group all d_u v_lin"});
+  };
+  auto gradients = [](Lmp &l) {
+    auto *c = l.compute("g");
+    c->compute_peratom();
+    std::vector<double> out;
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i)
+      for (int d = 0; d < 3; ++d) out.push_back(c->array_atom[i][d]);
+    return out;
+  };
+  Lmp early, late;
+  scene(early);
+  early.cmds({"compute g all hypdiff/gradient d_u operator lesph", "run 5"});
+  scene(late);
+  late.cmds({"run 5"});
+  auto *pe = dynamic_cast<LAMMPS_NS::PairHypDiff *>(early.lmp->force->pair);
+  auto *pl = dynamic_cast<LAMMPS_NS::PairHypDiff *>(late.lmp->force->pair);
+  ASSERT_NE(pe, nullptr);
+  ASSERT_NE(pl, nullptr);
+  double support_entries = 0.0;
+  for (int i = 0; i < early.lmp->atom->nlocal; ++i) support_entries += pe->ncount[i];
+  ASSERT_GT(support_entries, 40.0 * early.lmp->atom->nlocal);
+  // the pages hold at least the entries (j and r: 12 bytes each); released: none of them
+  EXPECT_GE(pe->memory_usage() - pl->memory_usage(), 12.0 * support_entries);
+  const auto g_early = gradients(early);
+  late.cmds({"compute g all hypdiff/gradient d_u operator lesph", "run 0"});
+  const auto g_late = gradients(late);
+  ASSERT_EQ(g_early.size(), g_late.size());
+  for (size_t k = 0; k < g_early.size(); ++k) ASSERT_EQ(g_early[k], g_late[k]) << k;
+}
+
 TEST(State, SetDumpVariablesOnCustomProperties)
 {
   Lmp l;

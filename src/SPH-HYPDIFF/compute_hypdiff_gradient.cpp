@@ -60,6 +60,7 @@ ComputeHypDiffGradient::~ComputeHypDiffGradient()
 void ComputeHypDiffGradient::init()
 {
   pair = HypDiffUtil::find_engine(lmp, "compute hypdiff/gradient");
+  pair->support_list_requested = true;    // its passes run over the own supports, between geometry passes
   if (!velocity) {
     int flag, cols;
     index = atom->find_custom(name.c_str(), flag, cols);

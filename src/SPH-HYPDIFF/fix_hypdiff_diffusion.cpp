@@ -362,6 +362,9 @@ void FixHypDiffDiffusion::init()
   // fix hypdiff/fluid hold <field> group: a reservoir keeps its value against the diffusion too
   // (it still conducts to its neighbours, whose du/dt is unchanged)
   held_bits = fluid->held_groupbits(field_name);
+  // the pair list is rebuilt in setup (the engine evaluates the geometry again there): freed now,
+  // so that the old list and the engine's new support list are never held at once
+  release_pair_list();
 
   int flag, cols;
   // the flux's fix property/atom may have been deleted (unfix) since the last run
@@ -546,6 +549,18 @@ bool FixHypDiffDiffusion::want_shared_pairs() const
 {
   if (!pair || !fluid || !pair->provides_shared_pairs() || fluid->static_particles) return false;
   return pair_store == PairStore::SHARED || pair_store == PairStore::AUTO;
+}
+
+void FixHypDiffDiffusion::release_pair_list()
+{
+  std::vector<PairRecord>().swap(pairs);
+  std::vector<int>().swap(pair_first);
+  std::vector<int>().swap(pair_num);
+  std::vector<int>().swap(pair_j);
+  std::vector<double>().swap(pair_w);
+  list_first = list_num = list_j = nullptr;
+  list_w = nullptr;
+  pairs_step = -1;
 }
 
 void FixHypDiffDiffusion::build_pair_list()

@@ -175,7 +175,8 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   PairStore pair_store = PairStore::AUTO;
   bool full_pairs = true;          // the layout of the current list (AUTO: full if static)
   bool shared_list = false;        // the current list is the pair style's (pairs shared)
-  bool want_shared_pairs() const;  // the choice of pairs auto/shared for this pair style and fluid
+  bool want_shared_pairs() const;
+  void release_pair_list();        // frees the fix's own list (rebuilt at the next setup)  // the choice of pairs auto/shared for this pair style and fluid
   // the current list, whichever holds it: [list_first[i], + list_num[i]) in list_j / list_w
   const int *list_first = nullptr, *list_num = nullptr, *list_j = nullptr;
   const double *list_w = nullptr;

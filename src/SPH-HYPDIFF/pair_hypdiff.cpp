@@ -54,8 +54,9 @@ PairHypDiff::~PairHypDiff()
   memory->destroy(ncount);
   memory->destroy(hiter);
   memory->destroy(fallback);
-  memory->destroy(support_first);
   memory->destroy(support_num);
+  delete support_jpage;
+  delete support_rpage;
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -269,6 +270,7 @@ void PairHypDiff::init_style()
   ghost_cmat_requested = false;
   correction_requested = false;
   share_pairs_requested = false;
+  support_list_requested = false;
 }
 
 void PairHypDiff::add_neighbor_requests()
@@ -401,9 +403,9 @@ void PairHypDiff::grow_arrays()
   memory->destroy(ncount);
   memory->destroy(hiter);
   memory->destroy(fallback);
-  memory->destroy(support_first);
   memory->destroy(support_num);
-  memory->create(support_first, nmax, "hypdiff:support_first");
+  support_jp.assign(nmax, nullptr);
+  support_rp.assign(nmax, nullptr);
   memory->create(support_num, nmax, "hypdiff:support_num");
   memory->create(cmat, nmax, 6, "hypdiff:cmat");
   memory->create(cond, nmax, "hypdiff:cond");
@@ -418,8 +420,9 @@ void PairHypDiff::grow_arrays()
 void PairHypDiff::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  // (a module that asks for the support list after it was released: the passes run again)
   const bool geometry_current = fluid->static_particles && neighbor->ago != 0 &&
-      last_compute_step >= 0 && nmax >= atom->nmax;
+      last_compute_step >= 0 && nmax >= atom->nmax && (support_valid || !support_list_requested);
   if (!geometry_current) {
     grow_arrays();
     if (comm_rmass) {
@@ -435,9 +438,19 @@ void PairHypDiff::compute(int eflag, int vflag)
       comm->forward_comm(this, 6);
     }
     ++geometry_evaluations;
+    if (fluid->static_particles && !support_list_requested) release_support_list();
   }
   force_pass(eflag, vflag);
   last_compute_step = update->ntimestep;
+}
+
+void PairHypDiff::release_support_list()
+{
+  delete support_jpage;
+  delete support_rpage;
+  support_jpage = nullptr, support_rpage = nullptr;
+  support_maxchunk = 0;
+  support_valid = false;
 }
 
 /* ----------------------------------------------------------------------
@@ -455,8 +468,21 @@ void PairHypDiff::density_pass()
 
   tagint bad_cut = 0, bad_conv = 0, bad_rho = 0;
   tagint same_a = 0, same_b = 0;    // two atoms at one position (the kernel gradients are 0/0)
-  support_j.clear();
-  support_r.clear();
+  // the pages hold chunks of up to 'neigh_modify one' (the bound of a list's jnum) each
+  if (!support_jpage || support_maxchunk != neighbor->oneatom) {
+    delete support_jpage;
+    delete support_rpage;
+    support_maxchunk = neighbor->oneatom;
+    support_jpage = new MyPage<int>();
+    support_rpage = new MyPage<double>();
+    const int pagesize = std::max(neighbor->pgsize, 10 * support_maxchunk);
+    if (support_jpage->init(support_maxchunk, pagesize) || support_rpage->init(support_maxchunk, pagesize))
+      error->one(FLERR, "pair_style hypdiff: cannot allocate the support list's pages (neigh_modify one {} "
+                 "page {})", support_maxchunk, pagesize);
+  }
+  support_jpage->reset();
+  support_rpage->reset();
+  support_valid = true;
   double need_h = 0.0, bad_rho_val = 0.0, bad_conv_val = 0.0;
 
   for (int ii = 0; ii < list->inum; ++ii) {
@@ -532,22 +558,22 @@ void PairHypDiff::density_pass()
     hiter[i] = hr.bisected ? -hr.iterations : hr.iterations;
     // keep the particles inside the support: every later pass over i's own support uses them
     const double H = 2.0 * hr.h;
-    const std::size_t base = support_j.size();
-    support_first[i] = static_cast<int>(base);
-    support_j.resize(base + n);
-    support_r.resize(base + n);
+    int *sj = support_jpage->vget();    // room for maxchunk >= jnum >= n
+    double *sr = support_rpage->vget();
+    if (!sj || !sr) error->one(FLERR, "pair_style hypdiff: out of memory for the support list");
     int inside = 0;
     for (int k = 0; k < n; ++k) {    // branch-free compaction, as in gather()
       const double r = rbuf[k];
       const double m = mbuf[k];
-      support_j[base + inside] = jbuf[k];
-      support_r[base + inside] = r;
+      sj[inside] = jbuf[k];
+      sr[inside] = r;
       rbuf[inside] = r;
       mbuf[inside] = m;
       inside += r < H;
     }
-    support_j.resize(base + inside);
-    support_r.resize(base + inside);
+    support_jpage->vgot(inside);
+    support_rpage->vgot(inside);
+    support_jp[i] = sj, support_rp[i] = sr;
     support_num[i] = inside;
     ncount[i] = inside;
     rho[i] = density_number
@@ -682,6 +708,10 @@ static void gradients_packed(const PairHypDiff &p, const double *values, const d
 void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int groupbit,
                                   bool corrected) const
 {
+  if (!support_valid)
+    error->all(FLERR, "pair_style {}: the gradient pass needs the support list, released after the static "
+               "geometry pass (internal error: the module asking for gradients must set "
+               "support_list_requested in its init)", force->pair_style);
   int ntot = 0;
   for (int k = 0; k < nfields; ++k) ntot += fields[k].ncomp;
   if (ntot > MAX_GRADIENT_COMPONENTS)
@@ -789,8 +819,8 @@ void PairHypDiff::unpack_forward_comm(int n, int first, double *buf)
 
 double PairHypDiff::memory_usage()
 {
-  return static_cast<double>(nmax) * (6 * sizeof(double) + 2 * sizeof(double) + 5 * sizeof(int)) +
-      static_cast<double>(support_j.capacity()) * (sizeof(int) + sizeof(double)) +
+  return static_cast<double>(nmax) * (6 * sizeof(double) + 2 * sizeof(double) + 4 * sizeof(int) + 2 * sizeof(void *)) +
+      (support_jpage ? support_jpage->size() + support_rpage->size() : 0.0) +
       static_cast<double>(shared_pairs.first.capacity() + shared_pairs.num.capacity() +
                           shared_pairs.j.capacity()) * sizeof(int) +
       static_cast<double>(shared_pairs.w.capacity()) * sizeof(double);

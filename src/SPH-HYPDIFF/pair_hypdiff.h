@@ -20,6 +20,7 @@ PairStyle(hypdiff,PairHypDiff);
 
 #include "atom.h"
 #include "hypdiff_kernel.h"
+#include "my_page.h"
 #include "pair.h"
 
 #include <vector>
@@ -105,6 +106,10 @@ class PairHypDiff : public Pair {
   // and C_i is wanted even with gradient sph (linear-exact reconstruction gradients)
   bool ghost_cmat_requested = false;
   bool correction_requested = false;
+  // set by a module that sums over own supports (field_gradients) in a static run: otherwise the
+  // support list is released after the geometry pass (it is rebuilt at the next one), since
+  // nothing reads it until then and it is a third of a static diffusion run's memory
+  bool support_list_requested = false;
 
   // The one gradient pass of the package, over any set of per-atom fields at once (v, B, u, ...):
   // for each field f (ncomp components, flat: ncomp values per atom, valid for ghosts) the tensor
@@ -155,10 +160,17 @@ class PairHypDiff : public Pair {
   mutable std::vector<double> grad_volume, grad_packed, grad_out;    // scratch of field_gradients
   std::vector<int> jbuf;
   std::vector<char> type_pair_used;    // (ntypes+1)^2: init_one(i, j) was called for i, j
-  // own-support list of the last density pass: support_j/r[support_first[i] + k], k < support_num[i]
-  std::vector<int> support_j;
-  std::vector<double> support_r;
-  int *support_first = nullptr, *support_num = nullptr;    // per-particle neighbour distances, masses, scratch
+  // own-support list of the last density pass: support_jp[i][k], support_rp[i][k], k < support_num[i].
+  // In LAMMPS pages (as its neighbour lists): a growing vector would hold up to twice its data,
+  // and three times while it is copied, at the peak of the memory a node can hold (issue 12)
+  MyPage<int> *support_jpage = nullptr;
+  MyPage<double> *support_rpage = nullptr;
+  int support_maxchunk = 0;
+  bool support_valid = false;    // the pages hold the last density pass's supports
+  void release_support_list();
+  std::vector<int *> support_jp;
+  std::vector<double *> support_rp;
+  int *support_num = nullptr;
 
   // the engine's passes need a full list (id 0); derived styles add theirs
   virtual void add_neighbor_requests();
@@ -201,11 +213,13 @@ template <class F> void LAMMPS_NS::PairHypDiff::for_each_in_support(int i, doubl
 template <class F> void LAMMPS_NS::PairHypDiff::for_each_in_own_support(int i, F &&f) const
 {
   double **x = atom->x;
-  const int first = support_first[i], num = support_num[i];
-  for (int k = first; k < first + num; ++k) {
-    const int j = support_j[k];
+  const int *sj = support_jp[i];
+  const double *sr = support_rp[i];
+  const int num = support_num[i];
+  for (int k = 0; k < num; ++k) {
+    const int j = sj[k];
     const HypDiff::Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-    f(j, rij, support_r[k]);
+    f(j, rij, sr[k]);
   }
 }
 

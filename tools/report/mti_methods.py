@@ -52,6 +52,11 @@ METHODS = [  # label, tag, -var settings, may stop (a finding, not a failure of 
     # min(sqrt(kappa/tau), c_s) = c_s for tau = 0): only the closure and the integrator differ
     ("explicit parabolic, alpha 1", "parabolic", {"method": "parabolic", "alpha": 1}, False),
     ("parabolic RKL2, alpha 1", "rkl2", {"method": "rkl2", "alpha": 1}, False),
+    # the hyperbolic run of the first row at about the explicit run's step (every step limit x
+    # 1/12, the ratio of their steps at nx 8, kappa 0.6): against the first row it measures the
+    # step's error, against the explicit run the closure's
+    ("hyperbolic, speed sound 1, at the explicit step (step limits x 1/12)", "hyp_sound1_dtexpl",
+     {"method": "hyperbolic", "speed": 1, "stepfac": 1.0 / 12.0}, False),
     # without the Eq. 11 dissipation (alpha 0: the parabolic mode's default)
     ("explicit parabolic, alpha 0", "parabolic_alpha0", {"method": "parabolic"}, True),
     ("hyperbolic, speed sound 1, alpha 0", "hyp_sound1_alpha0", {"method": "hyperbolic", "speed": 1, "alpha": 0}, True),
