@@ -27,6 +27,10 @@ VARIANTS=(
   "diffusion_lesph_recon|hypdiff_diffusion.in|-var grad lesph -var recon yes -var mode hyperbolic"
   "diffusion_sph|hypdiff_diffusion.in|-var grad sph -var recon no -var mode hyperbolic"
   "diffusion_parabolic_lesph|hypdiff_diffusion.in|-var grad lesph -var recon no -var mode parabolic"
+  "diffusion_lesph_recon_compact|hypdiff_diffusion.in|-var grad lesph -var recon yes -var mode hyperbolic -var pairs compact"
+  # the parabolic mode on the hyperbolic row's operators (its reconstructed Eq. 11 dissipation,
+  # alpha 1): against diffusion_lesph_recon, the cost of the hyperbolic closure alone
+  "diffusion_parabolic_lesph_recon_alpha1|hypdiff_diffusion.in|-var grad lesph -var recon yes -var mode parabolic -var alpha 1"
 )
 if [ -n "${ONLY:-}" ]; then
   KEEP=()

@@ -36,6 +36,45 @@ void hydro_scene(Lmp &l, const std::string &pair_args, const std::string &uinit,
 
 }    // namespace
 
+// A GDSPH hydro whose channel reconstructs with the linear-exact gradient (recon_gradient lesph)
+// takes C_i from its gradient pass (C_i^-1 = grad x, one traversal fewer; issue 12): the same
+// matrices as the engine's geometry pass (the LESPH hydro's) on the same particles, to round-off;
+// without the channel the GDSPH hydro keeps C_i = I.
+TEST(Hydro, CorrectionFromTheGradientPassMatchesTheGeometryPass)
+{
+  auto matrices = [](const std::string &gradient, bool channel) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({"neighbor 0.5 bin", "fix fl all hypdiff/fluid integrate yes",
+            "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 cutoff auto 1.6 balsara yes gradient " + gradient,
+            "pair_coeff * *", "variable u0 atom 1.0+0.3*sin(2*PI*x/10)", "set group all d_u v_u0",
+            "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0"});
+    if (channel) l.cmds({"fix diff all hypdiff/diffusion kappa_par 0.1 tau 1 align isotropic"});
+    l.cmds({"compute a all hypdiff/atom c11 c22 c33 c12 c13 c23 cond", "run 0 post no"});
+    auto *c = l.compute("a");
+    c->compute_peratom();
+    std::vector<double> out;
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i)
+      for (int k = 0; k < 7; ++k) out.push_back(c->array_atom[i][k]);
+    return out;
+  };
+  const auto folded = matrices("sph", true), geometry = matrices("lesph", true), plain = matrices("sph", false);
+  ASSERT_EQ(folded.size(), geometry.size());
+  double worst = 0.0, farthest_from_identity = 0.0;
+  for (size_t k = 0; k < folded.size(); ++k) {
+    const bool diagonal = k % 7 < 3;
+    worst = std::max(worst, std::fabs(folded[k] - geometry[k]) / (k % 7 == 6 ? geometry[k] : 1.0));
+    if (k % 7 < 6) {
+      farthest_from_identity = std::max(farthest_from_identity, std::fabs(folded[k] - (diagonal ? 1.0 : 0.0)));
+      EXPECT_EQ(plain[k], diagonal ? 1.0 : 0.0) << k;
+    }
+  }
+  std::printf("[ MEASURE  ] C_i from grad x vs the geometry pass: max difference %.2e (C_i - I up to %.3f)\n",
+              worst, farthest_from_identity);
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(farthest_from_identity, 0.01);    // a glass: C_i is not the identity
+}
+
 struct HydroCase {
   const char *name, *pair_args;
 };

@@ -587,46 +587,41 @@ void FixHypDiffDiffusion::build_pair_list()
       (pair_store == PairStore::AUTO && fluid->static_particles);
   pair_j.clear();
   pair_w.clear();
-  // room for the half list at once (a doubling vector holds up to twice its data, and its copy
-  // while it grows): about half the pairs inside the particles' own supports, plus a margin
-  {
-    double own = 0.0;
-    for (int i = 0; i < nlocal; ++i) own += pair->ncount[i];
-    const size_t estimate = static_cast<size_t>(0.6 * own) + nlocal;
-    if (pair_j.capacity() < estimate) {
-      pair_j.reserve(estimate);
-      pair_w.reserve(2 * estimate);
-    }
-  }
-  double **x = atom->x;
-  // j and the two slopes first (20 bytes a pair, grown as found); the full records are then
-  // allocated at their exact size: growing them as found would make the peak memory up to 3x
-  // the list's (a doubling vector and its copy)
-  for (int ii = 0; ii < list->inum; ++ii) {
-    const int i = list->ilist[ii];
-    pair_first[i] = static_cast<int>(pair_j.size());
-    if (!(mask[i] & groupbit)) continue;
-    const int ncand = pair->interacting_neighbours(i, list, cand_j, groupbit);
-    for (int k = 0; k < ncand; ++k) {
-      const int j = cand_j[k];
-      if (j < i) continue;    // the local pair (j, i) is in j's list (j == i is not a neighbour)
-      const double r = std::sqrt(Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]).squaredNorm());
-      pair_j.push_back(j);
-      pair_w.push_back(kernel.dw_dr(r, h[i]) / r);
-      pair_w.push_back(kernel.dw_dr(r, h[j]) / r);
-    }
-    pair_num[i] = static_cast<int>(pair_j.size()) - pair_first[i];
-  }
   std::vector<PairRecord>().swap(pairs);    // the old records go first: never two lists at once
+  double **x = atom->x;
+  // the pairs of local i: every ghost j, local j > i (the local pair (j, i) is in j's list; j == i
+  // is not a neighbour)
+  auto half_pairs = [&](int i) {
+    const int ncand = pair->interacting_neighbours(i, list, cand_j, groupbit);
+    int n = 0;
+    for (int k = 0; k < ncand; ++k) {
+      cand_j[n] = cand_j[k];
+      n += cand_j[k] > i;
+    }
+    return n;
+  };
   if (full_pairs) {
-    pairs.resize(pair_j.size());    // from empty: exactly this capacity
-    for (int i = 0; i < nlocal; ++i) {
+    // counted first, then the records written in place at their exact size: growing them as
+    // found would make the peak memory up to 3x the list's (a doubling vector and its copy)
+    std::size_t total = 0;
+    for (int ii = 0; ii < list->inum; ++ii) {
+      const int i = list->ilist[ii];
+      pair_first[i] = static_cast<int>(total);
+      if (mask[i] & groupbit) pair_num[i] = half_pairs(i);
+      total += pair_num[i];
+    }
+    pairs.resize(total);
+    for (int ii = 0; ii < list->inum; ++ii) {
+      const int i = list->ilist[ii];
+      if (!(mask[i] & groupbit)) continue;
+      const int n = half_pairs(i);
       const double *Ci = pair->cmat[i];
-      for (int k = pair_first[i]; k < pair_first[i] + pair_num[i]; ++k) {
-        const int j = pair_j[k];
-        const double wri = pair_w[2 * k], wrj = pair_w[2 * k + 1];
+      for (int k = 0; k < n; ++k) {
+        const int j = cand_j[k];
         const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-        PairRecord &p = pairs[k];
+        const double r = std::sqrt(rij.squaredNorm());
+        const double wri = kernel.dw_dr(r, h[i]) / r, wrj = kernel.dw_dr(r, h[j]) / r;
+        PairRecord &p = pairs[pair_first[i] + k];
         p.j = j;
         const Vec3 gfi = eq8_gradient(wri, Ci, rij);
         const Vec3 gfj = eq8_gradient(wrj, pair->cmat[j], Vec3(-rij));
@@ -639,8 +634,30 @@ void FixHypDiffDiffusion::build_pair_list()
         p.geom = eq11_geometry(rij, wri, wrj, gbar, 0.5 * (h[i] + h[j]));
       }
     }
-    std::vector<int>().swap(pair_j);
-    std::vector<double>().swap(pair_w);
+  } else {
+    // room for the half list at once (a doubling vector holds up to twice its data, and its
+    // copy while it grows): about half the pairs inside the particles' own supports, plus a margin
+    double own = 0.0;
+    for (int i = 0; i < nlocal; ++i) own += pair->ncount[i];
+    const size_t estimate = static_cast<size_t>(0.6 * own) + nlocal;
+    if (pair_j.capacity() < estimate) {
+      pair_j.reserve(estimate);
+      pair_w.reserve(2 * estimate);
+    }
+    for (int ii = 0; ii < list->inum; ++ii) {
+      const int i = list->ilist[ii];
+      pair_first[i] = static_cast<int>(pair_j.size());
+      if (!(mask[i] & groupbit)) continue;
+      const int n = half_pairs(i);
+      for (int k = 0; k < n; ++k) {
+        const int j = cand_j[k];
+        const double r = std::sqrt(Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]).squaredNorm());
+        pair_j.push_back(j);
+        pair_w.push_back(kernel.dw_dr(r, h[i]) / r);
+        pair_w.push_back(kernel.dw_dr(r, h[j]) / r);
+      }
+      pair_num[i] = n;
+    }
   }
   list_first = pair_first.data(), list_num = pair_num.data(), list_j = pair_j.data(), list_w = pair_w.data();
   refresh_atom_data();
@@ -712,59 +729,10 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
   if (need_grad) std::fill(sg, sg + 3 * nacc, 0.0);
   if (with_flux_target) std::fill(gG, gG + 3 * nacc, 0.0);
 
-  // the pair sums: side i of every pair, side j (the mirror) when j is local
-  if (need_grad || with_flux_target) {
-    for (int i = 0; i < nlocal; ++i) {
-      if (!(mask[i] & groupbit)) continue;
-      Vec3 sum_grad = Vec3::Zero(), G = Vec3::Zero();
-      const DiffusionTensor Di = tensor_at(i);
-      const double *Ci = pair->cmat[i];
-      const double ui = u[i], rhoi = rho[i], mi = mass[i], inv_rhoi = inv_rho[i];
-      const double vol_i = mi * inv_rhoi;
-      const int kend = list_first[i] + list_num[i];
-      for (int k = list_first[i]; k < kend; ++k) {
-        const int j = FULL ? rec[k].j : cj_list[k];
-        if (ghost_sums && !(mask[j] & groupbit)) continue;    // the pair style's list has every atom
-        const bool jlocal = j < nacc;
-        const double du = u[j] - ui;
-        const double wri = FULL ? rec[k].w_i : cw[2 * k];
-        const double wrj = FULL ? rec[k].w_j : cw[2 * k + 1];
-        Vec3 rij;
-        if constexpr (FULL) rij = Vec3(rec[k].rij[0], rec[k].rij[1], rec[k].rij[2]);
-        else rij = Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-        if (need_grad) {
-          // side j: (m_i/rho_i) (u_i - u_j) w_j r_ji = (m_i/rho_i) du w_j r_ij
-          sum_grad.noalias() += (mass[j] * inv_rho[j] * du * wri) * rij;
-          if (jlocal) {
-            const double c = vol_i * du * wrj;
-            sg[3 * j] += c * rij(0), sg[3 * j + 1] += c * rij(1), sg[3 * j + 2] += c * rij(2);
-          }
-        }
-        if (with_flux_target) {
-          const DiffusionTensor Dj = tensor_at(j);
-          Vec3 gfi;
-          if constexpr (FULL) gfi = Vec3(rec[k].gf_i[0], rec[k].gf_i[1], rec[k].gf_i[2]);
-          else gfi = eq8_gradient(wri, Ci, rij);
-          const double Vj = mass[j] * (volj ? inv_rho[j] : inv_rhoi);
-          if (!jlocal) {
-            G.noalias() += (Vj * du) * pair_conductivity_apply(Di, Dj, rhoi, rho[j], gfi, rule);
-            continue;
-          }
-          Vec3 gfj;
-          if constexpr (FULL) gfj = Vec3(rec[k].gf_j[0], rec[k].gf_j[1], rec[k].gf_j[2]);
-          else gfj = eq8_gradient(wrj, pair->cmat[j], Vec3(-rij));
-          Vec3 Kgi, Kgj;
-          pair_conductivity_apply_both(Di, Dj, rhoi, rho[j], gfi, gfj, rule, Kgi, Kgj);
-          G.noalias() += (Vj * du) * Kgi;
-          // side j: V_i (u_i - u_j) K_ji.g_ji
-          const double Vi = volj ? vol_i : mi * inv_rho[j];
-          const Vec3 Gj = (-Vi * du) * Kgj;
-          gG[3 * j] += Gj(0), gG[3 * j + 1] += Gj(1), gG[3 * j + 2] += Gj(2);
-        }
-      }
-      for (int d = 0; d < 3; ++d) sg[3 * i + d] += sum_grad(d), gG[3 * i + d] += G(d);
-    }
-  }
+  // the pair sums, compiled for what this pass computes (fewer live values in the pair loop)
+  if (need_grad && with_flux_target) pass_a_sums<FULL, true, true>();
+  else if (need_grad) pass_a_sums<FULL, true, false>();
+  else if (with_flux_target) pass_a_sums<FULL, false, true>();
   if (ghost_sums) reverse_sums((need_grad ? 1 : 0) | (with_flux_target ? 2 : 0));
 
   // per particle: the reconstruction gradient, the Eq. 12 speed, the step limit
@@ -796,6 +764,80 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
                                      : " (if per-atom masses make a density contrast: pair_style "
                                        "density number keeps every particle's volume, see its doc)");
   dt_limit_local = dtmin;
+}
+
+// the pair sums of pass A: side i of every pair, side j (the mirror) when j is local (or any j
+// with the pair style's list, whose ghost sides are reverse-communicated)
+template <bool FULL, bool GRAD, bool FLUX> void FixHypDiffDiffusion::pass_a_sums()
+{
+  const double *u = field();
+  const double *rho = fluid->rho();
+  const int *mask = atom->mask;
+  double **x = atom->x;
+  const int nlocal = atom->nlocal;
+  const double *mass = pmass.data();
+  double *sg = grad_u[0], *gG = gflux[0];
+  const double *inv_rho = inv_rho_.data();
+  const bool volj = volume_j;
+  const PairTensorRule rule = pair_tensor;
+  const PairRecord *rec = pairs.data();
+  const int *cj_list = list_j;
+  const double *cw = list_w;
+  const bool ghost_sums = shared_list;
+  const int nacc = ghost_sums ? nlocal + atom->nghost : nlocal;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    Vec3 sum_grad = Vec3::Zero(), G = Vec3::Zero();
+    const DiffusionTensor Di = tensor_at(i);
+    const double *Ci = pair->cmat[i];
+    const double ui = u[i], rhoi = rho[i], mi = mass[i], inv_rhoi = inv_rho[i];
+    const double vol_i = mi * inv_rhoi;
+    const int kend = list_first[i] + list_num[i];
+    for (int k = list_first[i]; k < kend; ++k) {
+      const int j = FULL ? rec[k].j : cj_list[k];
+      if (ghost_sums && !(mask[j] & groupbit)) continue;    // the pair style's list has every atom
+      const bool jlocal = j < nacc;
+      const double du = u[j] - ui;
+      const double wri = FULL ? rec[k].w_i : cw[2 * k];
+      const double wrj = FULL ? rec[k].w_j : cw[2 * k + 1];
+      Vec3 rij;
+      if constexpr (FULL) rij = Vec3(rec[k].rij[0], rec[k].rij[1], rec[k].rij[2]);
+      else rij = Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      if constexpr (GRAD) {
+        // side j: (m_i/rho_i) (u_i - u_j) w_j r_ji = (m_i/rho_i) du w_j r_ij
+        sum_grad.noalias() += (mass[j] * inv_rho[j] * du * wri) * rij;
+        if (jlocal) {
+          const double c = vol_i * du * wrj;
+          sg[3 * j] += c * rij(0), sg[3 * j + 1] += c * rij(1), sg[3 * j + 2] += c * rij(2);
+        }
+      }
+      if constexpr (FLUX) {
+        const DiffusionTensor Dj = tensor_at(j);
+        Vec3 gfi;
+        if constexpr (FULL) gfi = Vec3(rec[k].gf_i[0], rec[k].gf_i[1], rec[k].gf_i[2]);
+        else gfi = eq8_gradient(wri, Ci, rij);
+        const double Vj = mass[j] * (volj ? inv_rho[j] : inv_rhoi);
+        if (!jlocal) {
+          G.noalias() += (Vj * du) * pair_conductivity_apply(Di, Dj, rhoi, rho[j], gfi, rule);
+          continue;
+        }
+        Vec3 gfj;
+        if constexpr (FULL) gfj = Vec3(rec[k].gf_j[0], rec[k].gf_j[1], rec[k].gf_j[2]);
+        else gfj = eq8_gradient(wrj, pair->cmat[j], Vec3(-rij));
+        Vec3 Kgi, Kgj;
+        pair_conductivity_apply_both(Di, Dj, rhoi, rho[j], gfi, gfj, rule, Kgi, Kgj);
+        G.noalias() += (Vj * du) * Kgi;
+        // side j: V_i (u_i - u_j) K_ji.g_ji
+        const double Vi = volj ? vol_i : mi * inv_rho[j];
+        const Vec3 Gj = (-Vi * du) * Kgj;
+        gG[3 * j] += Gj(0), gG[3 * j + 1] += Gj(1), gG[3 * j + 2] += Gj(2);
+      }
+    }
+    for (int d = 0; d < 3; ++d) {
+      if constexpr (GRAD) sg[3 * i + d] += sum_grad(d);
+      if constexpr (FLUX) gG[3 * i + d] += G(d);
+    }
+  }
 }
 
 /* ----------------------------------------------------------------------

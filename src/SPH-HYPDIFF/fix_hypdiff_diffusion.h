@@ -219,6 +219,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   void pass_a(bool with_flux_target, bool with_grad = true);
   void pass_b();
   template <bool FULL> void pass_a_pairs(bool with_flux_target, bool with_grad);
+  template <bool FULL, bool GRAD, bool FLUX> void pass_a_sums();
   template <bool FULL> void pass_b_pairs();
   void kick(double dt_kick);
   double *field() const;

@@ -630,6 +630,7 @@ void PairHypDiff::geometry_pass()
     }
     return;
   }
+  if (gradient == Gradient::SPH && folds_correction()) return;    // the derived style's gradient pass
   const double *h = fluid->h();
   const double *rho = fluid->rho();
   for (int ii = 0; ii < list->inum; ++ii) {
@@ -741,6 +742,7 @@ void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int 
     case 4: gradients_packed<4>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
     case 6: gradients_packed<6>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
     case 7: gradients_packed<7>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
+    case 9: gradients_packed<9>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
     default: gradients_packed<MAX_GRADIENT_COMPONENTS>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out);
   }
   // unpacked to each field's own layout

@@ -122,7 +122,7 @@ class PairHypDiff : public Pair {
     double *grad;
     int grad_stride;
   };
-  static constexpr int MAX_GRADIENT_COMPONENTS = 8;
+  static constexpr int MAX_GRADIENT_COMPONENTS = 9;
   void field_gradients(const GradientField *fields, int nfields, int groupbit, bool corrected) const;
   // sum_j V_j (f_j - f_i) grad_i W_ij(h_i), times C_i if corrected, for local atoms in groupbit,
   // at grad + i grad_stride. f must be valid for ghosts.
@@ -183,6 +183,10 @@ class PairHypDiff : public Pair {
   void geometry_pass();
   virtual void force_pass(int /*eflag*/, int /*vflag*/) {}
   virtual bool needs_ghost_cmat() const { return ghost_cmat_requested; }
+  // A derived style whose own gradient pass evaluates C_i^-1 (the moment matrix is the gradient
+  // of x, one more field of the same traversal) returns true for the runs where it does; the
+  // geometry pass then leaves C_i to it (SPH operators with correction_requested only).
+  virtual bool folds_correction() const { return false; }
   // parses one keyword of the engine at arg[iarg] and advances iarg; derived styles parse their
   // own keywords first and list them in extra_keywords() for the error message
   void parse_keyword(int narg, char **arg, int &iarg);

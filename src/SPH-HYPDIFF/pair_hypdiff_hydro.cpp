@@ -273,13 +273,30 @@ void PairHypDiffHydro::prepare_state()
 void PairHypDiffHydro::gradient_pass()
 {
   const bool need_vgrad = balsara || recon || (mhd && clean);
-  if (!need_vgrad && !mhd) return;
+  const bool moments = correction_requested && folds_correction();
+  if (!need_vgrad && !mhd && !moments) return;
   const bool lesph = gradient == Gradient::LESPH;
-  GradientField fields[2];
+  GradientField fields[3];
   int nf = 0;
   if (need_vgrad) fields[nf++] = {vstate[0], 3, vgrad[0], 10};
   if (mhd) fields[nf++] = {bstate[0], 3, bgrad[0], 9};
+  if (moments) {
+    xmoment.resize(static_cast<size_t>(atom->nlocal) * 9);
+    fields[nf++] = {atom->x[0], 3, xmoment.data(), 9};
+  }
   field_gradients(fields, nf, 0, lesph);
+  if (moments) {
+    // grad x = sum_j V_j (x_j - x_i) grad_i W_ij = -sum_j V_j w_ij r_ij r_ij^T = C_i^-1, the
+    // geometry pass's sum (to round-off; symmetrised, as the eigen solver reads one triangle)
+    for (int ii = 0; ii < list->inum; ++ii) {
+      const int i = list->ilist[ii];
+      const Mat3 G = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&xmoment[9 * static_cast<size_t>(i)]);
+      const Correction c = invert_correction(Mat3(0.5 * (G + G.transpose())), cond_max);
+      pack_symmetric(c.C, cmat[i]);
+      cond[i] = c.cond;
+      fallback[i] = c.fallback ? 1 : 0;
+    }
+  }
 
   const double *h = fluid->h();
   const double *rho = fluid->rho();

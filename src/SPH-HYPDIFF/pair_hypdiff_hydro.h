@@ -102,6 +102,10 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   void grow_hydro();
   void prepare_state();
   void gradient_pass();
+  // SPH operators with a module's request for C_i (a channel's linear-exact reconstruction):
+  // C_i^-1 = grad x from the gradient pass, no geometry traversal of its own
+  bool folds_correction() const override { return gradient == Gradient::SPH && !needs_ghost_cmat(); }
+  std::vector<double> xmoment;    // grad x of local atoms (9 per atom, row-major): C_i^-1
   template <bool LESPH, bool RECON, bool MHD> void pair_loop();
   void check_overflow();
   double visc_max = 0.0;    // largest viscous Pi_ij of the last pair loop (this rank)
