@@ -692,18 +692,9 @@ void FixHypDiffDiffusion::ensure_pair_list()
 
 void FixHypDiffDiffusion::pass_a(bool with_flux_target, bool with_grad)
 {
-  if (full_pairs) pass_a_pairs<true>(with_flux_target, with_grad);
-  else pass_a_pairs<false>(with_flux_target, with_grad);
-}
-
-template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_target, bool with_grad)
-{
-  const double *u = field();
   const double *ugas = fluid->u();
-  const double *rho = fluid->rho();
   const double *h = fluid->h();
   const int *mask = atom->mask;
-  double **x = atom->x;
   const int nlocal = atom->nlocal;
   const double a = effective_alpha();
   const bool need_cs = a > 0.0 && speed_rule != SpeedRule::SIGNAL;
@@ -711,16 +702,7 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
   tagint badcs = 0;
   double badu = 0.0;
   double dtmin = std::numeric_limits<double>::infinity();
-  const double *mass = pmass.data();
   double *sg = grad_u[0], *gG = gflux[0];    // contiguous: row i at 3 i (the sums, local atoms)
-  const double *inv_rho = inv_rho_.data();
-  // settings as locals: the scattered stores of the pair loop could alias members, which the
-  // compiler would then reload for every pair
-  const bool volj = volume_j;
-  const PairTensorRule rule = pair_tensor;
-  const PairRecord *rec = pairs.data();
-  const int *cj_list = list_j;
-  const double *cw = list_w;
   // side j goes to local j (the fix's own list) or to any j, ghosts too (the pair style's list,
   // newton on: reverse-communicated below)
   const bool ghost_sums = shared_list;
@@ -729,10 +711,10 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
   if (need_grad) std::fill(sg, sg + 3 * nacc, 0.0);
   if (with_flux_target) std::fill(gG, gG + 3 * nacc, 0.0);
 
-  // the pair sums, compiled for what this pass computes (fewer live values in the pair loop)
-  if (need_grad && with_flux_target) pass_a_sums<FULL, true, true>();
-  else if (need_grad) pass_a_sums<FULL, true, false>();
-  else if (with_flux_target) pass_a_sums<FULL, false, true>();
+  // the pair sums, compiled for the layout and for what this pass computes (fewer live values
+  // in the pair loop)
+  if (full_pairs) pass_a_sums_for<true>(need_grad, with_flux_target);
+  else pass_a_sums_for<false>(need_grad, with_flux_target);
   if (ghost_sums) reverse_sums((need_grad ? 1 : 0) | (with_flux_target ? 2 : 0));
 
   // per particle: the reconstruction gradient, the Eq. 12 speed, the step limit
@@ -764,6 +746,13 @@ template <bool FULL> void FixHypDiffDiffusion::pass_a_pairs(bool with_flux_targe
                                      : " (if per-atom masses make a density contrast: pair_style "
                                        "density number keeps every particle's volume, see its doc)");
   dt_limit_local = dtmin;
+}
+
+template <bool FULL> void FixHypDiffDiffusion::pass_a_sums_for(bool grad, bool flux)
+{
+  if (grad && flux) pass_a_sums<FULL, true, true>();
+  else if (grad) pass_a_sums<FULL, true, false>();
+  else if (flux) pass_a_sums<FULL, false, true>();
 }
 
 // the pair sums of pass A: side i of every pair, side j (the mirror) when j is local (or any j

@@ -218,7 +218,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   void ensure_pair_list();
   void pass_a(bool with_flux_target, bool with_grad = true);
   void pass_b();
-  template <bool FULL> void pass_a_pairs(bool with_flux_target, bool with_grad);
+  template <bool FULL> void pass_a_sums_for(bool grad, bool flux);
   template <bool FULL, bool GRAD, bool FLUX> void pass_a_sums();
   template <bool FULL> void pass_b_pairs();
   void kick(double dt_kick);

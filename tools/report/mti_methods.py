@@ -185,13 +185,26 @@ def main():
         lines += ["", "Reading: explicit parabolic costs %.1fx and RKL2 %.1fx the CPU time of hyperbolic (speed "
                   "sound 1). RKL2 solves the explicit run's equation at the hydro's step (%d steps against %d) and "
                   "departs from it as far as the hyperbolic run does (growth rate %+.2f and %+.2f against the "
-                  "explicit run's; rms ln E_kin ratio %.2f and %.2f): at this resolution the difference is mostly "
-                  "the step (the hydro and the conduction advanced together 12x less often, and the weak damping "
-                  "of stiff grid-scale temperature modes by RKL2 and by the telegraph closure alike), not the "
-                  "hyperbolic closure. No method reaches the linear theory: nx %d resolves no MTI (the seed's "
-                  "wavelength is %d spacings)." % (
+                  "explicit run's; rms ln E_kin ratio %.2f and %.2f): RKL2 has no closure error, so its departure "
+                  "is the step's (the hydro and the conduction advanced together 12x less often, and RKL2's weak "
+                  "damping of stiff grid-scale temperature modes). No method reaches the linear theory: nx %d "
+                  "resolves no MTI (the seed's wavelength is %d spacings)." % (
                       p["cpu"] / h["cpu"], k["cpu"] / h["cpu"], k["steps"], p["steps"], h["rate"] - p["rate"],
                       k["rate"] - p["rate"], h["traj"], k["traj"], args.nx, args.nx)]
+    if all(k in by and "failed" not in by[k] for k in ("hyp_sound1", "hyp_sound1_dtexpl", "parabolic")):
+        h, hs, p = by["hyp_sound1"], by["hyp_sound1_dtexpl"], by["parabolic"]
+        # the same closure at the two steps: the step's error; the closure at the explicit run's
+        # step against the explicit run: the closure's error
+        ts = np.linspace(0.0, min(h["d"][-1, 0], hs["d"][-1, 0]), 200)
+        step_rms = float(np.sqrt(np.mean((np.log(np.interp(ts, h["d"][:, 0], h["d"][:, 2])) -
+                                          np.log(np.interp(ts, hs["d"][:, 0], hs["d"][:, 2]))) ** 2)))
+        lines += ["", "Step against closure: hyperbolic (speed sound 1) at about the explicit run's step (%d steps "
+                  "against its %d, every step limit x 1/12) departs from the explicit run by %+.2f in the growth "
+                  "rate and %.2f in rms ln E_kin (the telegraph closure's own error at this resolution), and from "
+                  "itself at the hydro's step by %+.2f and %.2f (the step's error). %s" % (
+                      hs["steps"], p["steps"], hs["rate"] - p["rate"], hs["traj"], h["rate"] - hs["rate"], step_rms,
+                      "The step, not the closure, makes most of the difference." if step_rms > hs["traj"]
+                      else "The closure, not the step, makes most of the difference.")]
     lines += ["", "What the numbers mean: report/which_method/README.md."]
     try:
         plot_histories([("%s (%s)" % (r["label"], ("stopped at %.2f" % r["d"][-1, 0]) if "failed" in r
