@@ -56,7 +56,7 @@ PairHypDiff::~PairHypDiff()
   memory->destroy(fallback);
   memory->destroy(support_num);
   delete support_jpage;
-  delete support_rpage;
+  delete support_wpage;
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -405,7 +405,7 @@ void PairHypDiff::grow_arrays()
   memory->destroy(fallback);
   memory->destroy(support_num);
   support_jp.assign(nmax, nullptr);
-  support_rp.assign(nmax, nullptr);
+  support_wp.assign(nmax, nullptr);
   memory->create(support_num, nmax, "hypdiff:support_num");
   memory->create(cmat, nmax, 6, "hypdiff:cmat");
   memory->create(cond, nmax, "hypdiff:cond");
@@ -447,8 +447,8 @@ void PairHypDiff::compute(int eflag, int vflag)
 void PairHypDiff::release_support_list()
 {
   delete support_jpage;
-  delete support_rpage;
-  support_jpage = nullptr, support_rpage = nullptr;
+  delete support_wpage;
+  support_jpage = nullptr, support_wpage = nullptr;
   support_maxchunk = 0;
   support_valid = false;
 }
@@ -471,17 +471,17 @@ void PairHypDiff::density_pass()
   // the pages hold chunks of up to 'neigh_modify one' (the bound of a list's jnum) each
   if (!support_jpage || support_maxchunk != neighbor->oneatom) {
     delete support_jpage;
-    delete support_rpage;
+    delete support_wpage;
     support_maxchunk = neighbor->oneatom;
     support_jpage = new MyPage<int>();
-    support_rpage = new MyPage<double>();
+    support_wpage = new MyPage<double>();
     const int pagesize = std::max(neighbor->pgsize, 10 * support_maxchunk);
-    if (support_jpage->init(support_maxchunk, pagesize) || support_rpage->init(support_maxchunk, pagesize))
+    if (support_jpage->init(support_maxchunk, pagesize) || support_wpage->init(support_maxchunk, pagesize))
       error->one(FLERR, "pair_style hypdiff: cannot allocate the support list's pages (neigh_modify one {} "
                  "page {})", support_maxchunk, pagesize);
   }
   support_jpage->reset();
-  support_rpage->reset();
+  support_wpage->reset();
   support_valid = true;
   double need_h = 0.0, bad_rho_val = 0.0, bad_conv_val = 0.0;
 
@@ -559,21 +559,21 @@ void PairHypDiff::density_pass()
     // keep the particles inside the support: every later pass over i's own support uses them
     const double H = 2.0 * hr.h;
     int *sj = support_jpage->vget();    // room for maxchunk >= jnum >= n
-    double *sr = support_rpage->vget();
-    if (!sj || !sr) error->one(FLERR, "pair_style hypdiff: out of memory for the support list");
+    double *sw = support_wpage->vget();
+    if (!sj || !sw) error->one(FLERR, "pair_style hypdiff: out of memory for the support list");
     int inside = 0;
     for (int k = 0; k < n; ++k) {    // branch-free compaction, as in gather()
       const double r = rbuf[k];
       const double m = mbuf[k];
       sj[inside] = jbuf[k];
-      sr[inside] = r;
       rbuf[inside] = r;
       mbuf[inside] = m;
       inside += r < H;
     }
+    for (int k = 0; k < inside; ++k) sw[k] = kernel.dw_dr(rbuf[k], h[i]) / rbuf[k];
     support_jpage->vgot(inside);
-    support_rpage->vgot(inside);
-    support_jp[i] = sj, support_rp[i] = sr;
+    support_wpage->vgot(inside);
+    support_jp[i] = sj, support_wp[i] = sw;
     support_num[i] = inside;
     ncount[i] = inside;
     rho[i] = density_number
@@ -636,8 +636,8 @@ void PairHypDiff::geometry_pass()
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     Mat3 Cinv = Mat3::Zero();
-    for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
-      add_correction_inverse(Cinv, mass_of(j) / rho[j], kernel.dw_dr(r, h[i]) / r, rij);
+    for_each_in_own_support(i, [&](int j, const Vec3 &rij, double w_r) {
+      add_correction_inverse(Cinv, mass_of(j) / rho[j], w_r, rij);
     });
     const Correction c = invert_correction(Cinv, cond_max);
     pack_symmetric(c.C, cmat[i]);
@@ -682,8 +682,8 @@ static void gradients_packed(const PairHypDiff &p, const double *values, const d
     if (groupbit && !(mask[i] & groupbit)) continue;
     double acc[3 * NC] = {};
     const double *fi = values + static_cast<bigint>(i) * NC;
-    p.for_each_in_own_support(i, [&](int j, const Vec3 &rij, double r) {
-      const double w = V[j] * (p.kernel.dw_dr(r, h[i]) / r);
+    p.for_each_in_own_support(i, [&](int j, const Vec3 &rij, double w_r) {
+      const double w = V[j] * w_r;
       const double *fj = values + static_cast<bigint>(j) * NC;
       for (int a = 0; a < NC; ++a) {
         const double wd = w * (fj[a] - fi[a]);
@@ -822,7 +822,7 @@ void PairHypDiff::unpack_forward_comm(int n, int first, double *buf)
 double PairHypDiff::memory_usage()
 {
   return static_cast<double>(nmax) * (6 * sizeof(double) + 2 * sizeof(double) + 4 * sizeof(int) + 2 * sizeof(void *)) +
-      (support_jpage ? support_jpage->size() + support_rpage->size() : 0.0) +
+      (support_jpage ? support_jpage->size() + support_wpage->size() : 0.0) +
       static_cast<double>(shared_pairs.first.capacity() + shared_pairs.num.capacity() +
                           shared_pairs.j.capacity()) * sizeof(int) +
       static_cast<double>(shared_pairs.w.capacity()) * sizeof(double);

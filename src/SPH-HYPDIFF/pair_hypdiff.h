@@ -142,8 +142,9 @@ class PairHypDiff : public Pair {
   // skin-inflated list is inside is unpredictable, a branch there mispredicts.
   int interacting_neighbours(int i, const class NeighList *l, std::vector<int> &out,
                              int groupbit = 0) const;
-  // The same for H = 2 h_i, from the support list the density pass keeps (no search of the
-  // skin-inflated neighbour list, no square roots).
+  // Calls f(j, r_ij, w_r) for the neighbours of local atom i with r_ij < 2 h_i, w_r =
+  // W'(r_ij, h_i)/r_ij, from the support list the density pass keeps (no search of the
+  // skin-inflated neighbour list, no square roots, no kernel evaluation).
   template <class F> void for_each_in_own_support(int i, F &&f) const;
 
  protected:
@@ -160,16 +161,18 @@ class PairHypDiff : public Pair {
   mutable std::vector<double> grad_volume, grad_packed, grad_out;    // scratch of field_gradients
   std::vector<int> jbuf;
   std::vector<char> type_pair_used;    // (ntypes+1)^2: init_one(i, j) was called for i, j
-  // own-support list of the last density pass: support_jp[i][k], support_rp[i][k], k < support_num[i].
+  // own-support list of the last density pass: support_jp[i][k] and the kernel slope
+  // support_wp[i][k] = W'(r_ij, h_i)/r_ij (every pass over the support needs it, not r: one
+  // kernel evaluation per entry and step instead of one per pass), k < support_num[i].
   // In LAMMPS pages (as its neighbour lists): a growing vector would hold up to twice its data,
   // and three times while it is copied, at the peak of the memory a node can hold (issue 12)
   MyPage<int> *support_jpage = nullptr;
-  MyPage<double> *support_rpage = nullptr;
+  MyPage<double> *support_wpage = nullptr;
   int support_maxchunk = 0;
   bool support_valid = false;    // the pages hold the last density pass's supports
   void release_support_list();
   std::vector<int *> support_jp;
-  std::vector<double *> support_rp;
+  std::vector<double *> support_wp;
   int *support_num = nullptr;
 
   // the engine's passes need a full list (id 0); derived styles add theirs
@@ -218,12 +221,12 @@ template <class F> void LAMMPS_NS::PairHypDiff::for_each_in_own_support(int i, F
 {
   double **x = atom->x;
   const int *sj = support_jp[i];
-  const double *sr = support_rp[i];
+  const double *sw = support_wp[i];
   const int num = support_num[i];
   for (int k = 0; k < num; ++k) {
     const int j = sj[k];
     const HypDiff::Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
-    f(j, rij, sr[k]);
+    f(j, rij, sw[k]);
   }
 }
 
