@@ -191,20 +191,30 @@ def main():
                   "resolves no MTI (the seed's wavelength is %d spacings)." % (
                       p["cpu"] / h["cpu"], k["cpu"] / h["cpu"], k["steps"], p["steps"], h["rate"] - p["rate"],
                       k["rate"] - p["rate"], h["traj"], k["traj"], args.nx, args.nx)]
-    if all(k in by and "failed" not in by[k] for k in ("hyp_sound1", "hyp_sound1_dtexpl", "parabolic")):
-        h, hs, p = by["hyp_sound1"], by["hyp_sound1_dtexpl"], by["parabolic"]
-        # the same closure at the two steps: the step's error; the closure at the explicit run's
-        # step against the explicit run: the closure's error
-        ts = np.linspace(0.0, min(h["d"][-1, 0], hs["d"][-1, 0]), 200)
-        step_rms = float(np.sqrt(np.mean((np.log(np.interp(ts, h["d"][:, 0], h["d"][:, 2])) -
-                                          np.log(np.interp(ts, hs["d"][:, 0], hs["d"][:, 2]))) ** 2)))
+    if all(k in by and "failed" not in by[k] for k in ("hyp_sound1", "hyp_sound1_dtexpl", "parabolic", "rkl2")):
+        h, hs, p, k = by["hyp_sound1"], by["hyp_sound1_dtexpl"], by["parabolic"], by["rkl2"]
+
+        def rms(a, b):    # rms ln(E_kin a / E_kin b) over the common time
+            ts = np.linspace(0.0, min(a["d"][-1, 0], b["d"][-1, 0]), 200)
+            return float(np.sqrt(np.mean((np.log(np.interp(ts, a["d"][:, 0], a["d"][:, 2])) -
+                                          np.log(np.interp(ts, b["d"][:, 0], b["d"][:, 2]))) ** 2)))
+        step_rms, hk, hsk = rms(h, hs), rms(h, k), rms(hs, k)
         lines += ["", "Step against closure: hyperbolic (speed sound 1) at about the explicit run's step (%d steps "
-                  "against its %d, every step limit x 1/12) departs from the explicit run by %+.2f in the growth "
-                  "rate and %.2f in rms ln E_kin (the telegraph closure's own error at this resolution), and from "
-                  "itself at the hydro's step by %+.2f and %.2f (the step's error). %s" % (
+                  "against its %d, every step limit x 1/12, the hydro's too) departs from the explicit run by %+.2f "
+                  "in the growth rate and %.2f in rms ln E_kin, as far as at the hydro's step, and from itself at "
+                  "the hydro's step by only %+.2f and %.2f: the hyperbolic run's step error is small, its "
+                  "difference from the explicit run is the closure's. It agrees with RKL2 at either step (rms %.2f "
+                  "and %.2f): the explicit run is the outlier. Its Fourier conduction damps a grid-scale "
+                  "temperature mode at kappa k^2 within its step; the telegraph closure caps that decay at "
+                  "1/(2 tau) = c_s^2/(2 kappa), and RKL2's super-steps damp stiff modes only weakly (its stability "
+                  "polynomial at 7 stages is ~0.5 over most of the stiff range, where exp(dt lambda) is 1e-4 "
+                  "and below), so in both the grid-scale modes are left to the Eq. 11 dissipation that all the "
+                  "runs share, and their buoyancy keeps E_kin higher (%.1e and %.1e at the end against %.1e). "
+                  "For Fourier's law the explicit run is the reference: RKL2's departure from it is RKL2's time "
+                  "error on the stiff modes, the hyperbolic run's is its closure; at nx %d both are of the "
+                  "grid scale, which resolves no MTI." % (
                       hs["steps"], p["steps"], hs["rate"] - p["rate"], hs["traj"], h["rate"] - hs["rate"], step_rms,
-                      "The step, not the closure, makes most of the difference." if step_rms > hs["traj"]
-                      else "The closure, not the step, makes most of the difference.")]
+                      hk, hsk, h["e_end"], k["e_end"], p["e_end"], args.nx)]
     lines += ["", "What the numbers mean: report/which_method/README.md."]
     try:
         plot_histories([("%s (%s)" % (r["label"], ("stopped at %.2f" % r["d"][-1, 0]) if "failed" in r
