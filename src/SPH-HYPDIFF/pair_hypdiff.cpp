@@ -639,11 +639,16 @@ void PairHypDiff::geometry_pass()
     for_each_in_own_support(i, [&](int j, const Vec3 &rij, double w_r) {
       add_correction_inverse(Cinv, mass_of(j) / rho[j], w_r, rij);
     });
-    const Correction c = invert_correction(Cinv, cond_max);
-    pack_symmetric(c.C, cmat[i]);
-    cond[i] = c.cond;
-    fallback[i] = c.fallback ? 1 : 0;
+    store_correction(i, Cinv);
   }
+}
+
+void PairHypDiff::store_correction(int i, const Mat3 &Cinv)
+{
+  const Correction c = invert_correction(Cinv, cond_max);
+  pack_symmetric(c.C, cmat[i]);
+  cond[i] = c.cond;
+  fallback[i] = c.fallback ? 1 : 0;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -19,6 +19,7 @@ PairStyle(hypdiff,PairHypDiff);
 #define LMP_PAIR_HYPDIFF_H
 
 #include "atom.h"
+#include "hypdiff_geometry.h"
 #include "hypdiff_kernel.h"
 #include "my_page.h"
 #include "pair.h"
@@ -190,6 +191,8 @@ class PairHypDiff : public Pair {
   // of x, one more field of the same traversal) returns true for the runs where it does; the
   // geometry pass then leaves C_i to it (SPH operators with correction_requested only).
   virtual bool folds_correction() const { return false; }
+  // C_i from its inverse (the moment sum), with the cond_max fallback: cmat, cond, fallback of i
+  void store_correction(int i, const HypDiff::Mat3 &Cinv);
   // parses one keyword of the engine at arg[iarg] and advances iarg; derived styles parse their
   // own keywords first and list them in extra_keywords() for the error message
   void parse_keyword(int narg, char **arg, int &iarg);

@@ -291,10 +291,7 @@ void PairHypDiffHydro::gradient_pass()
     for (int ii = 0; ii < list->inum; ++ii) {
       const int i = list->ilist[ii];
       const Mat3 G = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&xmoment[9 * static_cast<size_t>(i)]);
-      const Correction c = invert_correction(Mat3(0.5 * (G + G.transpose())), cond_max);
-      pack_symmetric(c.C, cmat[i]);
-      cond[i] = c.cond;
-      fallback[i] = c.fallback ? 1 : 0;
+      store_correction(i, Mat3(0.5 * (G + G.transpose())));
     }
   }
 
