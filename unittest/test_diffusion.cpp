@@ -91,6 +91,13 @@ TEST(Speeds, Eq12Readings)
   EXPECT_NEAR(dissipation_speed(0.01, 0.1, cs, 2.0, SpeedRule::SOUND), 2.0, 1e-15);
   EXPECT_NEAR(dissipation_speed(1.0, 1e-8, cs, 0.5, SpeedRule::SIGNAL), 1e4, 1e-9);
   EXPECT_EQ(dissipation_speed(0.0, 0.1, cs, 1.0, SpeedRule::MIN), 0.0);
+  // (d) kappa: (a) capped at kappa/h (ChaNGa hypcond), so alpha v h/2 <= alpha kappa/2
+  EXPECT_NEAR(dissipation_speed(1e-3, 1e-4, cs, 1.0, SpeedRule::KAPPA, 5e-3), 0.2, 1e-15);     // kappa/h
+  EXPECT_NEAR(dissipation_speed(1.0, 1e-8, cs, 0.5, SpeedRule::KAPPA, 0.1), 0.5, 1e-15);       // beta c_s
+  EXPECT_NEAR(dissipation_speed(0.01, 0.1, cs, 1.0, SpeedRule::KAPPA, 1e-3), std::sqrt(0.1), 1e-15);
+  EXPECT_NEAR(dissipation_speed(1e-3, 0.0, cs, 1.0, SpeedRule::KAPPA, 5e-3), 0.2, 1e-15);      // parabolic
+  EXPECT_EQ(dissipation_speed(0.0, 0.1, cs, 1.0, SpeedRule::KAPPA, 5e-3), 0.0);
+  EXPECT_EQ(dissipation_speed(1.0, 0.1, cs, 1.0, SpeedRule::KAPPA, 0.0), 0.0);                 // no h: no term
 }
 
 // diss_aligned yes: the Kurganov-Tadmor speed of the pair direction, sqrt(r.D.r/(r^2 tau)), capped

@@ -84,6 +84,7 @@ INSTANTIATE_TEST_SUITE_P(
                       ConservationCase{"hyp_sph_own_tensor", "sph", "tau 1.0 dtensor own volume rhoi"},
                       ConservationCase{"hyp_lesph_conjugate", "lesph", "tau 1.0 divergence conjugate diss_gradient pair"},
                       ConservationCase{"hyp_lesph_diss_aligned", "lesph", "tau 1.0 recon yes diss_aligned yes"},
+                      ConservationCase{"hyp_lesph_vdiss_kappa_extrema", "lesph", "tau 1.0 recon yes vdiss kappa diss_select extrema"},
                       ConservationCase{"par_lesph", "lesph", "mode parabolic courant_parabolic 0.05"},
                       ConservationCase{"par_sph_dissipation", "sph", "mode parabolic alpha 0.5 recon yes"}),
     [](const auto &info) { return std::string(info.param.name); });
@@ -176,6 +177,34 @@ TEST(Alignment, PerpendicularSlabKeepsItsStep)
   EXPECT_LT(perp_aligned, 0.8 * perp_recon);
   EXPECT_LT(perp_noalpha, 0.35 * perp_recon);
   EXPECT_GT(par, 8.0 * perp_noalpha);
+}
+
+// Eq. 12 as Owens's ChaNGa has it (vdiss kappa: v capped at kappa/h) and the stabilising term only
+// where the pair's slopes disagree (diss_select extrema): the perpendicular leak of a small-kappa
+// step in the wave regime (sqrt(kappa/tau) = 3 > c_s = 1.29, kappa/h = 0.04), which is all the
+// isotropic Eq. 11 term's. The numerical diffusivity alpha v h/2 drops from ~0.8 (v = c_s) to
+// alpha kappa/2 = 0.025.
+TEST(Alignment, Eq12KappaCapAndExtremaSelectionCutTheLeak)
+{
+  auto leak = [](const std::string &extra) {
+    Lmp l;
+    diffusion_scene(l, "lesph", "2.0-(x>5)", "0", "1", "0",
+                    "kappa_par 0.05 tau " + std::to_string(0.05 / 9.0) + " align field B recon yes " + extra);
+    const std::vector<double> u0 = field_u(l);
+    l.cmds({"variable n equal ceil(2.0/f_diff)", "timestep $(2.0/v_n)", "run ${n} post no"});
+    const std::vector<double> u1 = field_u(l);
+    double s = 0.0;
+    for (size_t k = 0; k < u0.size(); ++k) s += std::fabs(u1[k] - u0[k]);
+    return s / u0.size();
+  };
+  const double lmin = leak(""), lkappa = leak("vdiss kappa"), lext = leak("diss_select extrema"),
+               lboth = leak("vdiss kappa diss_select extrema"), lnone = leak("alpha 0");
+  std::printf("perpendicular leak L1: vdiss min %.4g, kappa %.4g, extrema %.4g, both %.4g, alpha 0 %.4g\n",
+              lmin, lkappa, lext, lboth, lnone);
+  EXPECT_LT(lkappa, 0.25 * lmin);
+  EXPECT_LT(lext, lmin);
+  EXPECT_LT(lboth, lkappa);
+  EXPECT_GE(lboth, lnone * 0.999);    // what is left is the flux operator's own leak (glass noise)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -485,7 +514,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadDiffusion{"unknown_bzero", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 bzero maybe"},
                      "bzero: unknown value 'maybe' (allowed: none, isotropic)"},
         BadDiffusion{"unknown_vdiss", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 vdiss fast"},
-                     "vdiss: unknown value 'fast' (allowed: min, sound, signal)"},
+                     "vdiss: unknown value 'fast' (allowed: min, sound, signal, kappa)"},
+        BadDiffusion{"extrema_without_recon", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 recon no diss_select extrema"},
+                     "diss_select extrema needs recon yes"},
+        BadDiffusion{"unknown_diss_select", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 diss_select some"},
+                     "diss_select: unknown value 'some' (allowed: all, extrema)"},
         BadDiffusion{"unknown_diss_aligned", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 diss_aligned maybe"},
                      "diss_aligned: unknown value 'maybe' (allowed: no, yes)"},
         BadDiffusion{"parabolic_signal_speed",

@@ -34,7 +34,7 @@ using namespace HypDiff;
 static constexpr const char *KEYWORDS =
     "field, kappa_par, kappa_perp, tau, speed, mode, align, bzero, bmin, every, recon, "
     "recon_gradient, dtensor, volume, pair_density, divergence, diss_gradient, alpha, beta, vdiss, "
-    "diss_aligned, gamma, epsilon, courant, courant_parabolic, dtreset, sts, sts_max, pairs";
+    "diss_aligned, diss_select, gamma, epsilon, courant, courant_parabolic, dtreset, sts, sts_max, pairs";
 
 /* ---------------------------------------------------------------------- */
 
@@ -201,8 +201,12 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
       iarg += 2;
     } else if (strcmp(kw, "vdiss") == 0) {
       need(iarg, 2, kw);
-      const int c = choice(kw, arg[iarg + 1], {"min", "sound", "signal"});
-      speed_rule = c == 0 ? SpeedRule::MIN : (c == 1 ? SpeedRule::SOUND : SpeedRule::SIGNAL);
+      const int c = choice(kw, arg[iarg + 1], {"min", "sound", "signal", "kappa"});
+      speed_rule = c == 0 ? SpeedRule::MIN : (c == 1 ? SpeedRule::SOUND : (c == 2 ? SpeedRule::SIGNAL : SpeedRule::KAPPA));
+      iarg += 2;
+    } else if (strcmp(kw, "diss_select") == 0) {
+      need(iarg, 2, kw);
+      diss_extrema = choice(kw, arg[iarg + 1], {"all", "extrema"}) == 1;
       iarg += 2;
     } else if (strcmp(kw, "diss_aligned") == 0) {
       need(iarg, 2, kw);
@@ -249,6 +253,9 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
   if (mode == Mode::PARABOLIC && speed_rule == SpeedRule::SIGNAL && alpha > 0.0)
     error->all(FLERR, "fix hypdiff/diffusion vdiss signal needs mode hyperbolic (sqrt(kappa/tau) is "
                "infinite at tau = 0); use vdiss min or sound, or alpha 0");
+  if (diss_extrema && !recon)
+    error->all(FLERR, "fix hypdiff/diffusion diss_select extrema needs recon yes (the pair's two slopes "
+               "decide where the dissipation acts)");
   if (sts_rkl2 && mode != Mode::PARABOLIC)
     error->all(FLERR, "fix hypdiff/diffusion sts rkl2 needs mode parabolic (super-time-stepping of the "
                "parabolic baseline; the hyperbolic scheme has its own step)");
@@ -732,7 +739,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target, bool with_grad)
       if (!(ugas[i] > 0.0) && !badcs) badcs = atom->tag[i], badu = ugas[i];
       cs = ideal_gas_sound_speed(ugas[i], gamma);
     }
-    vdiss[i] = a > 0.0 ? dissipation_speed(kpar[i], tau[i], cs, beta, speed_rule) : 0.0;
+    vdiss[i] = a > 0.0 ? dissipation_speed(kpar[i], tau[i], cs, beta, speed_rule, h[i]) : 0.0;
     const double kmax = std::max(kpar[i], kperp[i]);
     const double dti = mode == Mode::HYPERBOLIC
         ? hyperbolic_dt_limit(h[i], kmax, tau[i], a, vdiss[i], courant, courant_parabolic)
@@ -741,7 +748,7 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target, bool with_grad)
   }
   HypDiffUtil::error_if_bad_atom(lmp, badcs, badu, "fix hypdiff/diffusion",
                                  "needs u > 0 for the sound speed of the Eq. 12 dissipation speed "
-                                 "(vdiss min or sound), has u =",
+                                 "(vdiss min, sound or kappa), has u =",
                                  pair->density_number ? ""
                                      : " (if per-atom masses make a density contrast: pair_style "
                                        "density number keeps every particle's volume, see its doc)");
@@ -861,6 +868,7 @@ template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
   std::fill(dudt, dudt + nacc, 0.0);
   const double *inv_rho = inv_rho_.data();
   const bool divsum = divergence_sum, harmonic = harmonic_density, aligned = diss_aligned;
+  const bool extrema = diss_extrema;
   const PairRecord *rec = pairs.data();
   const int *cj_list = list_j;
   const double *cw = list_w;
@@ -907,10 +915,17 @@ template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
         if (reconstruct && delta != 0.0) {
           const double ai = gui.dot(rij);
           const double bj = gu[3 * j] * rij(0) + gu[3 * j + 1] * rij(1) + gu[3 * j + 2] * rij(2);
-          const double phi = pair_limiter(ai, bj);
-          double ui_star, uj_star;
-          midpoint_values(ui, u[j], ai, bj, phi, ui_star, uj_star);
-          const double dstar = ui_star - uj_star;
+          double dstar;
+          if (extrema) {
+            // Owens's ChaNGa hypcond: the term acts only where the minmod slope of the pair is 0 (the
+            // slopes disagree: a local extremum or a discontinuity), there with the whole jump
+            dstar = ai * bj <= 0.0 ? delta : 0.0;
+          } else {
+            const double phi = pair_limiter(ai, bj);
+            double ui_star, uj_star;
+            midpoint_values(ui, u[j], ai, bj, phi, ui_star, uj_star);
+            dstar = ui_star - uj_star;
+          }
           jump = clamp_jump(delta, dstar);
           const double sides = jlocal ? 2.0 : 1.0;    // both directions are counted
           n_active += sides;

@@ -93,6 +93,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   double beta = 1.0;
   HypDiff::SpeedRule speed_rule = HypDiff::SpeedRule::MIN;
   bool diss_aligned = false;       // Eq. 12 with the pair-direction diffusivity r.D.r (keyword diss_aligned)
+  bool diss_extrema = false;       // Eq. 11 only where the pair's slopes disagree (diss_select extrema)
   double gamma = 5.0 / 3.0;
   bool gamma_given = false;
   double epsilon = 0.01;

@@ -135,7 +135,10 @@ inline double flux_kick(double F, double G, double dt_kick, double tau)
 enum class SpeedRule {
   MIN,       // (a) min(sqrt(kappa/tau), beta c_s)   (default)
   SOUND,     // (b) beta c_s
-  SIGNAL     // (c) sqrt(kappa/tau)  (Paper 1; unstable in the stiff limit)
+  SIGNAL,    // (c) sqrt(kappa/tau)  (Paper 1; unstable in the stiff limit)
+  KAPPA      // (d) (a) capped at kappa/h: min(sqrt(kappa/tau), beta c_s, kappa/h), Owens's ChaNGa
+             //     hypcond (physics.md Eq. 12, corrected reading; there sqrt(kappa/tau) = c_s): the
+             //     numerical diffusivity alpha v h/2 never exceeds alpha kappa/2
 };
 inline double signal_speed(double kappa, double tau)
 {
@@ -143,11 +146,15 @@ inline double signal_speed(double kappa, double tau)
   if (!(tau > 0.0)) return std::numeric_limits<double>::infinity();
   return std::sqrt(kappa / tau);
 }
-inline double dissipation_speed(double kappa, double tau, double cs, double beta, SpeedRule rule)
+// h: the particle's smoothing length (SpeedRule::KAPPA only)
+inline double dissipation_speed(double kappa, double tau, double cs, double beta, SpeedRule rule,
+                                double h = 0.0)
 {
   switch (rule) {
     case SpeedRule::SOUND: return beta * cs;
     case SpeedRule::SIGNAL: return signal_speed(kappa, tau);
+    case SpeedRule::KAPPA:
+      return kappa > 0.0 && h > 0.0 ? std::min({signal_speed(kappa, tau), beta * cs, kappa / h}) : 0.0;
     default: return std::min(signal_speed(kappa, tau), beta * cs);
   }
 }
