@@ -639,14 +639,16 @@ TEST(ShippedKernelFiles, AllLoadAndAreNormalised)
     for (double h : {0.3, 1.7}) {
       EXPECT_NEAR(norm_3d(k, h), 1.0, 1e-6) << "h = " << h;
       double prev = k.w(0.0, h);
+      const double tol = 1e-11 * prev;    // fitted polynomials vanish at q = 1 to ~1e-13
       for (int i = 1; i <= 2000; ++i) {
         const double w = k.w(2.0 * h * i / 2000.0, h);
-        ASSERT_GE(w, 0.0);
-        ASSERT_LE(w, prev);
+        ASSERT_GE(w, -tol);
+        ASSERT_LE(w, prev + tol);
         prev = w;
       }
     }
-    if (k.terms().size() == 1 && k.terms()[0].coefficient == 1.0) {
+    if (k.terms().size() == 1 && k.terms()[0].coefficient == 1.0 &&
+        k.terms()[0].basis != HypDiff::KernelBasis::POLYNOMIAL) {
       const std::string bname =
           HypDiff::kernel_basis_names()[static_cast<int>(k.terms()[0].basis)];
       const Kernel ref = Kernel::from_name(bname);
@@ -690,6 +692,57 @@ TEST(ShippedKernelFiles, StandardSetIsPresent)
   for (int i = 0; i <= 20; ++i) {
     const double r = 2.0 * i / 20.0;
     EXPECT_NEAR(mix.w(r, 1.0), 0.5 * c2.w(r, 1.0) + 0.5 * c4.w(r, 1.0), 1e-14 * mix.w(0.0, 1.0));
+  }
+}
+
+// The optimised kernels of Wissing et al. (2025) as polynomial kernel files: the normalisation
+// recomputed from the coefficients is the constant their gasoline carries, the derivative is the
+// polynomial's, and f, f' vanish at the support radius.
+TEST(ShippedKernelFiles, WissingPolynomialKernels)
+{
+  const std::string dir = SPH_HYPDIFF_POTENTIALS;
+  const std::vector<std::pair<std::string, double>> files = {
+      {"wissing_n64_lesph.kernel", 3.4318494020523547}, {"wissing_n64_gdsph.kernel", 3.1160348893350283},
+      {"wissing_n128_lesph.kernel", 3.2796080864800374}, {"wissing_n128_gdsph.kernel", 3.279024374031148}};
+  for (const auto &[file, sigma] : files) {
+    SCOPED_TRACE(file);
+    const Kernel k = Kernel::from_file(dir + "/" + file);
+    ASSERT_EQ(k.terms().size(), 1u);
+    ASSERT_EQ(k.terms()[0].basis, HypDiff::KernelBasis::POLYNOMIAL);
+    EXPECT_FALSE(k.has_self_correction());
+    EXPECT_NEAR(k.shape(0.0), sigma, 1e-11 * sigma);    // sigma f(0), f(0) = 1
+    EXPECT_NEAR(norm_3d(k, 0.7), 1.0, 1e-10);
+    EXPECT_NEAR(k.shape(1.0 - 1e-12), 0.0, 1e-11 * sigma);
+    EXPECT_NEAR(k.shape_derivative(1.0 - 1e-12), 0.0, 1e-10 * sigma);
+    EXPECT_EQ(k.shape_derivative(0.0), 0.0);    // c1 = 0: smooth at the origin
+    EXPECT_EQ(k.shape(1.0), 0.0);
+    for (double q : {0.1, 0.37, 0.62, 0.9}) {
+      const double e = 1e-5;
+      EXPECT_NEAR(k.shape_derivative(q), (k.shape(q + e) - k.shape(q - e)) / (2 * e), 1e-7 * sigma);
+      double f, df;
+      k.shape_and_derivative(q, f, df);
+      EXPECT_EQ(f, k.shape(q));
+      EXPECT_EQ(df, k.shape_derivative(q));
+    }
+  }
+}
+
+TEST(KernelTextErrors, PolynomialMustVanishAtTheSupport)
+{
+  // f = 1 - q^2 is monotone and positive but 0 only at q = 1 exactly with a kink: fine; f = 1 - q/2
+  // does not vanish at q = 1
+  EXPECT_NO_THROW(Kernel::from_text("polynomial 1.0 1 0 -1"));
+  try {
+    Kernel::from_text("polynomial 1.0 1 -0.5", "k");
+    FAIL() << "accepted a kernel that does not vanish at q = 1";
+  } catch (const std::runtime_error &e) {
+    EXPECT_NE(std::string(e.what()).find("does not vanish at the support radius"), std::string::npos) << e.what();
+  }
+  try {
+    Kernel::from_text("polynomial 1.0 1", "k");
+    FAIL();
+  } catch (const std::runtime_error &e) {
+    EXPECT_NE(std::string(e.what()).find("at least c0 c1"), std::string::npos) << e.what();
   }
 }
 

@@ -16,6 +16,7 @@ variable tend     index 10.0
 variable courant  index 0.3
 variable cpar     index 0.4          # courant_parabolic (parabolic mode, and the stiff regime of hyperbolic)
 variable alpha    index -1           # < 0: the fix default (1 with recon, 0.5 without, 0 parabolic)
+variable fextra   index ""           # more fix hypdiff/diffusion keywords (e.g. "vdiss kappa diss_select extrema")
 variable out      index out
 variable tag      index ring_N${N}_${gradient}_recon${recon}_${dtensor}_n${nngb}_tau${tau}_${mode}
 
@@ -46,9 +47,9 @@ set group all d2_B[2] v_by
 
 if "${alpha} < 0" then "variable akw string ''" else "variable akw string 'alpha ${alpha}'"
 if "${mode} == parabolic" then &
-  "fix diff all hypdiff/diffusion kappa_par ${kappa} kappa_perp 0 mode parabolic align field B recon ${recon} dtensor ${dtensor} courant ${courant} courant_parabolic ${cpar} ${akw}" &
+  "fix diff all hypdiff/diffusion kappa_par ${kappa} kappa_perp 0 mode parabolic align field B recon ${recon} dtensor ${dtensor} courant ${courant} courant_parabolic ${cpar} ${akw} ${fextra}" &
 else &
-  "fix diff all hypdiff/diffusion kappa_par ${kappa} kappa_perp 0 tau ${tau} align field B recon ${recon} dtensor ${dtensor} courant ${courant} courant_parabolic ${cpar} ${akw}"
+  "fix diff all hypdiff/diffusion kappa_par ${kappa} kappa_perp 0 tau ${tau} align field B recon ${recon} dtensor ${dtensor} courant ${courant} courant_parabolic ${cpar} ${akw} ${fextra}"
 if "${mode} == parabolic" then "compute err all hypdiff/error u ring kappa ${kappa} model parabolic images 1" &
   else "compute err all hypdiff/error u ring kappa ${kappa} tau ${tau} images 1"
 # heat outside the annulus, as a fraction of the initial excess (prototype-findings §3.2)

@@ -45,8 +45,18 @@ double basis_norm_3d(KernelBasis b)
       return 495.0 / (32.0 * PI);
     case KernelBasis::WENDLAND_C6:
       return 1365.0 / (64.0 * PI);
+    case KernelBasis::POLYNOMIAL:
+      return 0.0;    // per term, from its coefficients (polynomial_norm_3d)
   }
   return 0.0;
+}
+
+double polynomial_norm_3d(const std::vector<double> &c)
+{
+  // 4 pi sigma int_0^1 f q^2 dq = 1 with f = sum_n c_n q^n
+  double m = 0.0;
+  for (std::size_t n = 0; n < c.size(); ++n) m += c[n] / (n + 3.0);
+  return 1.0 / (4.0 * PI * m);
 }
 
 Kernel Kernel::from_name(const std::string &name)
@@ -124,12 +134,25 @@ Kernel Kernel::from_text(const std::string &text, const std::string &source)
         fail(e.what());
       }
       k.terms_.push_back({basis, number(ls, "coefficient")});
+    } else if (key == "polynomial") {
+      // polynomial a c0 c1 ... cn: a normalised term a W with W proportional to sum_n c_n q^n
+      Term t{KernelBasis::POLYNOMIAL, number(ls, "coefficient")};
+      std::string tok;
+      while (ls >> tok) {
+        std::istringstream one(tok);
+        t.poly.push_back(number(one, "polynomial coefficient"));
+      }
+      if (t.poly.size() < 2) fail("a polynomial term needs its coefficient and at least c0 c1");
+      double m = 0.0;
+      for (std::size_t n = 0; n < t.poly.size(); ++n) m += t.poly[n] / (n + 3.0);
+      if (!(m > 0.0)) fail("the polynomial has no positive volume integral (int f q^2 dq <= 0)");
+      k.terms_.push_back(t);
     } else if (key == "self_correction") {
       k.self_a_ = number(ls, "self_correction a");
       k.self_b_ = number(ls, "self_correction b");
       have_self = true;
     } else {
-      fail("unknown keyword '" + key + "' (allowed: name, basis, self_correction)");
+      fail("unknown keyword '" + key + "' (allowed: name, basis, polynomial, self_correction)");
     }
     std::string extra;
     if (ls >> extra) fail("unexpected '" + extra + "' at end of line");
@@ -137,7 +160,7 @@ Kernel Kernel::from_text(const std::string &text, const std::string &source)
   lineno = 0;
   if (k.terms_.empty()) fail("no 'basis' line");
   if (k.name_.empty()) k.name_ = source;
-  if (!have_self && k.terms_.size() == 1) {
+  if (!have_self && k.terms_.size() == 1 && k.terms_[0].basis != KernelBasis::POLYNOMIAL) {
     Kernel std_kernel = from_name(kernel_basis_names()[static_cast<int>(k.terms_[0].basis)]);
     k.self_a_ = std_kernel.self_a_, k.self_b_ = std_kernel.self_b_;
   }
@@ -149,7 +172,9 @@ Kernel Kernel::from_text(const std::string &text, const std::string &source)
 void Kernel::finalise()
 {
   norm_.clear();
-  for (const auto &t : terms_) norm_.push_back(t.coefficient * basis_norm_3d(t.basis));
+  for (const auto &t : terms_)
+    norm_.push_back(t.coefficient *
+                    (t.basis == KernelBasis::POLYNOMIAL ? polynomial_norm_3d(t.poly) : basis_norm_3d(t.basis)));
 }
 
 void Kernel::validate(const std::string &source) const
@@ -160,12 +185,19 @@ void Kernel::validate(const std::string &source) const
     throw std::runtime_error(source + ": basis coefficients sum to " + std::to_string(sum) +
                              ", must sum to 1 (each basis kernel is normalised)");
   // A usable SPH kernel must be positive at the centre and decrease monotonically; test on a grid.
+  // The tolerance admits the round-off of fitted polynomials (|f| ~ 1e-13 near q = 1).
   double prev = shape(0.0);
   if (!(prev > 0.0)) throw std::runtime_error(source + ": kernel is not positive at r = 0");
+  const double tol = 1e-11 * shape(0.0);
+  double f1, df1;
+  shape_and_derivative(1.0 - 1e-12, f1, df1);
+  if (std::fabs(f1) > tol)
+    throw std::runtime_error(source + ": kernel does not vanish at the support radius (f(1) = " +
+                             std::to_string(f1 / shape(0.0)) + " f(0))");
   for (int i = 1; i <= 1000; ++i) {
     const double q = i / 1000.0;
     const double s = shape(q);
-    if (s > prev + 1e-14 * shape(0.0) || s < -1e-14 * shape(0.0))
+    if (s > prev + tol || s < -tol)
       throw std::runtime_error(source + ": kernel is not monotonically decreasing and non-negative"
                                " (at q = " + std::to_string(q) + ")");
     prev = s;

@@ -18,9 +18,12 @@
 
 namespace HypDiff {
 
-enum class KernelBasis { CUBIC_M4, QUINTIC_M6, WENDLAND_C2, WENDLAND_C4, WENDLAND_C6 };
+// POLYNOMIAL: f(q) = sum_n c_n q^n on [0, 1), given in a kernel file (`polynomial` lines, e.g. the
+// optimised kernels of Wissing et al. 2025 as their gasoline stores them); not a name for
+// `kernel NAME`, since it needs its coefficients.
+enum class KernelBasis { CUBIC_M4, QUINTIC_M6, WENDLAND_C2, WENDLAND_C4, WENDLAND_C6, POLYNOMIAL };
 
-// Names accepted in input scripts and kernel files, in the order of KernelBasis.
+// Names accepted in input scripts and kernel files, in the order of KernelBasis (POLYNOMIAL excluded).
 const std::vector<std::string> &kernel_basis_names();
 // Throws std::invalid_argument naming the allowed values if 'name' is not a basis kernel.
 KernelBasis kernel_basis_from_name(const std::string &name);
@@ -47,8 +50,21 @@ inline double basis_shape(KernelBasis b, double q)
       return detail::pow4(t) * t * t * (1.0 + 6.0 * q + 35.0 / 3.0 * q * q);
     case KernelBasis::WENDLAND_C6:
       return detail::pow4(t) * detail::pow4(t) * (1.0 + 8.0 * q + 25.0 * q * q + 32.0 * q * q * q);
+    case KernelBasis::POLYNOMIAL:
+      return 0.0;    // needs its coefficients: Kernel evaluates it (polynomial_shape)
   }
   return 0.0;
+}
+
+// f(q) = sum_n c[n] q^n and f'(q) for q < 1, 0 beyond (Horner).
+inline void polynomial_shape(const std::vector<double> &c, double q, double &f, double &df)
+{
+  f = df = 0.0;
+  if (q >= 1.0) return;
+  for (std::size_t n = c.size(); n-- > 0;) {
+    df = df * q + f;
+    f = f * q + c[n];
+  }
 }
 
 inline double basis_shape_derivative(KernelBasis b, double q)
@@ -66,6 +82,8 @@ inline double basis_shape_derivative(KernelBasis b, double q)
       return -56.0 / 3.0 * q * detail::pow5(t) * (1.0 + 5.0 * q);
     case KernelBasis::WENDLAND_C6:
       return -22.0 * q * detail::pow4(t) * t * t * t * (1.0 + 7.0 * q + 16.0 * q * q);
+    case KernelBasis::POLYNOMIAL:
+      return 0.0;
   }
   return 0.0;
 }
@@ -106,12 +124,15 @@ inline void basis_shape_and_derivative(KernelBasis b, double q, double &f, doubl
 
 // 3D normalisation sigma of a basis kernel (analytic), so that sigma/H^3 f(r/H) integrates to 1.
 double basis_norm_3d(KernelBasis b);
+// 3D normalisation of f(q) = sum_n c_n q^n: 1/(4 pi sum_n c_n/(n + 3)).
+double polynomial_norm_3d(const std::vector<double> &c);
 
 class Kernel {
  public:
   struct Term {
     KernelBasis basis;
     double coefficient;
+    std::vector<double> poly = {};    // POLYNOMIAL: c_n of f(q) = sum_n c_n q^n (unnormalised)
   };
 
   Kernel() = default;
@@ -130,14 +151,27 @@ class Kernel {
   double shape(double q) const
   {
     double s = 0.0;
-    for (std::size_t k = 0; k < terms_.size(); ++k) s += norm_[k] * basis_shape(terms_[k].basis, q);
+    for (std::size_t k = 0; k < terms_.size(); ++k) {
+      double f = basis_shape(terms_[k].basis, q);
+      if (terms_[k].basis == KernelBasis::POLYNOMIAL) {
+        double df;
+        polynomial_shape(terms_[k].poly, q, f, df);
+      }
+      s += norm_[k] * f;
+    }
     return s;
   }
   double shape_derivative(double q) const
   {
     double s = 0.0;
-    for (std::size_t k = 0; k < terms_.size(); ++k)
-      s += norm_[k] * basis_shape_derivative(terms_[k].basis, q);
+    for (std::size_t k = 0; k < terms_.size(); ++k) {
+      double df = basis_shape_derivative(terms_[k].basis, q);
+      if (terms_[k].basis == KernelBasis::POLYNOMIAL) {
+        double f;
+        polynomial_shape(terms_[k].poly, q, f, df);
+      }
+      s += norm_[k] * df;
+    }
     return s;
   }
 
@@ -146,7 +180,8 @@ class Kernel {
     s = ds = 0.0;
     for (std::size_t k = 0; k < terms_.size(); ++k) {
       double f, df;
-      basis_shape_and_derivative(terms_[k].basis, q, f, df);
+      if (terms_[k].basis == KernelBasis::POLYNOMIAL) polynomial_shape(terms_[k].poly, q, f, df);
+      else basis_shape_and_derivative(terms_[k].basis, q, f, df);
       s += norm_[k] * f;
       ds += norm_[k] * df;
     }
