@@ -22,7 +22,7 @@ JOBS=${JOBS:-$(nproc)}
 # ---- Debian packages (only those missing; apt needs root or sudo) ----
 pkgs=(build-essential cmake ccache git pkg-config curl ca-certificates xz-utils debian-archive-keyring
       libopenmpi-dev openmpi-bin libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libyaml-dev
-      python3 python3-numpy python3-matplotlib)
+      python3 python3-numpy python3-scipy python3-matplotlib)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -55,6 +55,10 @@ set_tests_properties(stability_suite PROPERTIES TIMEOUT 900)
 
 # the MTI's linear growth rate (tools/mti/mti_linear.py checks its limits when it runs)
 add_test(NAME mti_linear COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/mti/mti_linear.py)
+# the layer's global linear eigenproblem and initial-value problem against their limits (local cubic,
+# walls at the band's edges, fast and slow conduction, grid convergence, expm)
+add_test(NAME mti_eigen COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/mti/mti_eigen.py selftest)
+set_tests_properties(mti_eigen PROPERTIES TIMEOUT 600)
 
 # the thermal (entropy) mode's dispersion relations, Fourier cubic and telegraph quartic (tools/thermal)
 add_test(NAME thermal_mode_theory COMMAND ${SPH_HYPDIFF_PYTHON} ${CMAKE_SOURCE_DIR}/tools/thermal/thermal_mode.py --selftest)

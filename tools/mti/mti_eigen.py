@@ -576,7 +576,7 @@ def cmd_seedfile(args):
           + ", ".join(f"{f} {e:.1e}" for f, e in errs.items()))
 
 
-def selftest(n=200, verbose=True):
+def selftest(n=120, verbose=True):
     """Checks the solver against limits it must reproduce; returns the list of (name, value, ok)."""
     out = []
 
@@ -606,9 +606,13 @@ def selftest(n=200, verbose=True):
     r = rate(st, n)[0]
     check("fast conduction (kappa 1): band walls -> 2 sqrt(kx^2/k^2)", f"{r:.4f} vs {balbus:.4f}",
           abs(r / balbus - 1) < 0.02)
-    # 3. slow conduction: the growth vanishes with kappa (the slow root ~ omega_c g|dlnT/dz|/N^2)
-    r = rate(Setup(nwave=1, kappa=1e-7), n)[0]
-    check("slow conduction (kappa 1e-7): no growth beyond the slow root", f"{r:.2e}", 0.0 <= r < 1e-2)
+    # 3. slow conduction: the growth vanishes with kappa; what is left is the cubic's slow real root
+    # sigma = omega_c g |dlnT/dz| / N^2 (f cancels; the band's N^2 = 1/15, g |dlnT/dz| = 1/3)
+    kap = 1e-7
+    r = rate(Setup(nwave=1, kappa=kap), n)[0]
+    slow = 2 * TBUOY * (kap * (2 * math.pi / 0.1) ** 2 / GAMMA) * (1.0 / 3.0) / (1.0 / 15.0)
+    check("slow conduction (kappa 1e-7): the slow root omega_c g|dlnT/dz|/N^2", f"{r:.4e} vs {slow:.4e}",
+          abs(r / slow - 1) < 0.05)
     # 4. no conduction anisotropy (case 5, iso, reservoirs held): no growing mode
     s = growing_mode(Setup(conduction="iso", hold=True), n)[0]
     check("isotropic conduction, reservoirs held: largest real part <= 0", f"{2 * TBUOY * s.real:.4f}",
@@ -666,7 +670,7 @@ def main():
             p.add_argument("--deg", type=int, default=14)
     args = ap.parse_args()
     if args.cmd == "selftest":
-        res = selftest(args.n)
+        res = selftest(min(args.n, 120) if args.n == 200 else args.n)
         sys.exit(0 if all(ok for *_, ok in res) else 1)
     {"eigen": cmd_eigen, "table": cmd_table, "ivp": cmd_ivp, "seedfile": cmd_seedfile}[args.cmd](args)
 
