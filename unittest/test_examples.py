@@ -20,6 +20,8 @@ import sys
 import tempfile
 import time
 
+import numpy as np
+
 failures = []
 
 
@@ -150,6 +152,44 @@ def mti(lmp, ex):
     print(f"MTI checks: {time.monotonic() - t0:.1f} s")
 
 
+def mti_linear(lmp, ex):
+    """The MTI linear test at its smallest size (nx 8, to 0.3 t_buoy, ~10 s each): the layer's growing
+    eigenmode as the seed (in.mti -var seed eigen), the run's projected amplitudes a (v_z) and b (B_z)
+    against the exact linear evolution of the same initial state (tools/mti/mti_eigen.py via
+    examples/mti/linear_test.py). At 8 particles per wavelength the scheme damps the mode far faster
+    than it grows, so what is held is the comparison, not a rate: the seed is the exact state, and the
+    ratios run/exact at 0.2 t_buoy in bands around the measured values, with SPH below LESPH + recon."""
+    t0 = time.monotonic()
+    folder = os.path.join(ex, "mti")
+    sys.path.insert(0, folder)
+    from fit_growth import load
+    import linear_test
+    te, ae, be, _, _ = linear_test.exact("eigen", 1e-3, "aniso", False, 0.35, 120,
+                                         os.path.join(folder, "eigen", "mode_nw1_kappa1e-3.lmp"))
+    ratio = {}
+    for gradient, recon in (("lesph", "yes"), ("sph", "no")):
+        out = tempfile.mkdtemp(prefix="hypdiff_mtilin_")
+        run(lmp, folder, "in.mti", tend=0.3, gradient=gradient, recon=recon, seed="eigen", eps=1e-3, every=5,
+            out=out, tag="t")
+        d = load(os.path.join(out, "t.hist"))
+        name = f"{gradient} recon {recon}"
+        # the seed is the exact initial state up to the glass (measured 3e-4 for a, b)
+        for col, ex_, q in ((8, ae, "a"), (9, be, "b")):
+            check(abs(d[0, col] / ex_[0] - 1.0) < 2e-3,
+                  f"mti linear nx=8 {name}: {q}(0) {d[0, col]:.5e} = exact {ex_[0]:.5e} to 2e-3")
+        i = int(abs(d[:, 0] - 0.2).argmin())
+        ratio[gradient] = (d[i, 8] / float(np.interp(d[i, 0], te, ae)), d[i, 9] / float(np.interp(d[i, 0], te, be)))
+        print(f"mti linear nx=8 {name}: at {d[i, 0]:.3f} t_buoy a/exact {ratio[gradient][0]:.3f}, "
+              f"b/exact {ratio[gradient][1]:.3f}")
+    (al, bl), (as_, bs) = ratio["lesph"], ratio["sph"]
+    # measured: LESPH + recon a 0.62, b 0.92; SPH a 0.10, b 0.85 (at 0.21 t_buoy)
+    check(0.5 < al < 0.75, f"mti linear nx=8 LESPH + recon: a/exact {al:.3f} in (0.5, 0.75) at 0.2 t_buoy")
+    check(0.88 < bl < 0.96, f"mti linear nx=8 LESPH + recon: b/exact {bl:.3f} in (0.88, 0.96) at 0.2 t_buoy")
+    check(as_ < 0.5 * al and bs < bl, f"mti linear nx=8: SPH keeps less of the mode than LESPH + recon "
+          f"(a/exact {as_:.3f} < 0.5 x {al:.3f}, b/exact {bs:.3f} < {bl:.3f})")
+    print(f"MTI linear checks: {time.monotonic() - t0:.1f} s")
+
+
 def thermal_mode(lmp, ex):
     """The linear thermal (entropy) mode with hydro + conduction (examples/thermal_mode, issue 12 §2) at
     nlambda 64 (4096 particles), D/(h c_s) = 10, 0.3 e-folds, one run per method (~5 s in all): the
@@ -216,6 +256,7 @@ def main():
     check(l1[64] < 0.75 * l1[32], f"sod converges: L1(64) {l1[64]:.4g} < 0.75 L1(32)")
     mhd(lmp, ex)
     mti(lmp, ex)
+    mti_linear(lmp, ex)
     thermal_mode(lmp, ex)
     if failures:
         print(f"{len(failures)} check(s) failed")

@@ -133,7 +133,7 @@ def main():
         ax[1].set_title("B_z projection", fontsize=9)
         fig.tight_layout()
         fig.savefig(args.png, dpi=110)
-        print(f"wrote {args.png}")
+        print(f"wrote {args.png}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -43,6 +43,7 @@ cell centres), each layer uniformly gridded so that the band's edges are faces. 
   /usr/bin/python3 tools/mti/mti_eigen.py table                  # the mti-linear.md §1 comparison
   /usr/bin/python3 tools/mti/mti_eigen.py ivp --seed velocity|eigen [--amp 1e-3] [--tend 3] [--out f]
   /usr/bin/python3 tools/mti/mti_eigen.py seedfile --out examples/mti/eigen/mode_nw1.lmp
+  /usr/bin/python3 tools/mti/mti_eigen.py fit --target 0.5 --param nu|kiso   # the damping a rate means
 """
 import argparse
 import math
@@ -569,6 +570,31 @@ def cmd_ivp(args):
                   f"E_kin rate {fit_rate(tb, ek, t1, t2):.3f}")
 
 
+def cmd_fit(args):
+    """The kinematic viscosity nu (or isotropic diffusivity kiso) that gives the layer's growing mode a
+    target E_kin rate (a damping budget: the dissipation a measured rate corresponds to)."""
+    from scipy.optimize import brentq
+
+    def r(v):
+        st = setup_from(args)
+        setattr(st, args.param, v)
+        return rate(st, args.n)[0]
+
+    base = r(getattr(setup_from(args), args.param))
+    if args.target >= base:
+        print(f"MTI_FIT target {args.target} >= the rate without extra {args.param} ({base:.4f})")
+        return
+    hi = 1e-5
+    while r(hi) > args.target:
+        hi *= 3.0
+        if hi > 1.0:
+            print("MTI_FIT no value up to 1 reaches the target")
+            return
+    v = brentq(lambda x: r(x) - args.target, hi / 3.0 if hi > 1e-5 else 0.0, hi, xtol=1e-9, rtol=1e-4)
+    print(f"MTI_FIT param={args.param} target={args.target:.4f} value={v:.4e} (with nu={args.nu:g} "
+          f"kiso={args.kiso:g} as the base; rate without it {base:.4f})")
+
+
 def cmd_seedfile(args):
     st = setup_from(args)
     s, errs = write_seedfile(st, args.out, args.amp, args.n, args.deg)
@@ -647,7 +673,7 @@ def selftest(n=120, verbose=True):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
-    for name in ("eigen", "table", "ivp", "seedfile", "selftest"):
+    for name in ("eigen", "table", "ivp", "seedfile", "selftest", "fit"):
         p = sub.add_parser(name)
         p.add_argument("--nwave", type=float, default=1.0)
         p.add_argument("--kappa", type=float, default=1e-3)
@@ -664,6 +690,9 @@ def main():
             p.add_argument("--tend", type=float, default=3.0)
             p.add_argument("--dt", type=float, default=0.01)
             p.add_argument("--out", default=None)
+        if name == "fit":
+            p.add_argument("--target", type=float, required=True, help="the E_kin rate 2 sigma t_buoy to match")
+            p.add_argument("--param", choices=("nu", "kiso"), default="nu")
         if name == "seedfile":
             p.add_argument("--out", required=True)
             p.add_argument("--amp", type=float, default=1e-3)
@@ -672,7 +701,7 @@ def main():
     if args.cmd == "selftest":
         res = selftest(min(args.n, 120) if args.n == 200 else args.n)
         sys.exit(0 if all(ok for *_, ok in res) else 1)
-    {"eigen": cmd_eigen, "table": cmd_table, "ivp": cmd_ivp, "seedfile": cmd_seedfile}[args.cmd](args)
+    {"eigen": cmd_eigen, "table": cmd_table, "ivp": cmd_ivp, "seedfile": cmd_seedfile, "fit": cmd_fit}[args.cmd](args)
 
 
 if __name__ == "__main__":
