@@ -290,3 +290,147 @@ TEST(MHD, BadInputs)
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.cmds.back() << " -> " << msg;
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// issue 23: the explicit decay rates of the MHD terms are in the step limit
+// ---------------------------------------------------------------------------------------------
+
+// The cleaning damping sigma c_h/h: with clean_sigma 10 the pair Courant step (0.15) made
+// sigma c_h dt/h ~ 2 and the run's energy grew to 1e22 in 200 steps while dt collapsed. The
+// limit is dt <= min(2 courant, 0.8)/(sigma c_h/h + max(div v, 0)/2) (hypdiff_mhd.h).
+TEST(MHDStepLimit, CleaningDampingIsInTheStepLimit)
+{
+  Lmp l;
+  mhd_scene(l, "gradient lesph recon yes clean_sigma 10");
+  // the bound without the div v part (>= the limit, and close to it: div v is small here)
+  l.cmds({"variable ch atom sqrt(10.0/9.0*d_u+(d2_B[1]^2+d2_B[2]^2+d2_B[3]^2)/d_rho)",
+          "variable dtc atom 0.8*d_h/(10.0*v_ch)", "compute dtc all reduce min v_dtc", "run 0 post no"});
+  const double dt0 = l.eval("dt"), bound = l.eval("c_dtc");
+  EXPECT_LE(dt0, bound * (1.0 + 1e-12));
+  EXPECT_GT(dt0, 0.9 * bound);
+  const double e0 = l.eval("c_p[4]");
+  l.cmds({"variable t equal time", "fix stop all halt 1 v_t >= 3.0 error continue", "run 200 post no"});
+  EXPECT_GT(l.eval("time"), 2.99);
+  EXPECT_LT(std::fabs(l.eval("c_p[4]") - e0) / e0, 1e-2);
+  EXPECT_GT(l.eval("dt"), 0.5 * dt0);
+}
+
+// The artificial resistivity: lambda_i = sum_j V_j alpha_B v_sig,B |rhat.k_ij| is the diagonal of
+// the resistive operator on B; with resist_alpha 10 (fast speed) the Courant step made
+// lambda dt ~ 6 and the energy grew to 1e149 in 70 steps. The limit min(2 courant, 0.8)/lambda
+// scales as 1/alpha_B where it binds, and the run conserves energy.
+TEST(MHDStepLimit, ResistivityIsInTheStepLimit)
+{
+  auto dt_at_setup = [](const std::string &alpha) {
+    Lmp l;
+    mhd_scene(l, "gradient sph resist_speed fast resist_alpha " + alpha);
+    return l.eval("dt");
+  };
+  const double dt10 = dt_at_setup("10"), dt20 = dt_at_setup("20");
+  EXPECT_NEAR(dt20 / dt10, 0.5, 1e-12);
+  // alpha_B 1 (the default) is below the Courant step's bound: the step is the Courant one
+  EXPECT_GT(dt_at_setup("1"), 5.0 * dt10);
+  Lmp l;
+  mhd_scene(l, "gradient sph resist_speed fast resist_alpha 10");
+  const double e0 = l.eval("c_p[4]"), dt0 = l.eval("dt");
+  l.cmds({"variable t equal time", "fix stop all halt 1 v_t >= 1.5 error continue", "run 400 post no"});
+  EXPECT_GT(l.eval("time"), 1.49);
+  EXPECT_LT(std::fabs(l.eval("c_p[4]") - e0) / e0, 1e-2);
+  EXPECT_GT(l.eval("dt"), 0.5 * dt0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// issue 23: a bad or absurd value on one atom is named on that atom, with the quantity and value
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+// the magnetised gas of unittest/inputs/mhd.in (optionally with per-atom masses)
+std::vector<std::string> bad_value_scene(const std::string &pair_extra, bool rmass = false)
+{
+  std::vector<std::string> s = {"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p"};
+  if (rmass) s.push_back("fix m all property/atom rmass ghost yes");
+  for (const std::string &c :
+       {"read_data " + GLASS, std::string(rmass ? "set group all mass 1.0" : "mass 1 1.0"), std::string("neighbor 0.5 bin"),
+        std::string("neigh_modify every 1 delay 0 check yes"), std::string("fix fl all hypdiff/fluid integrate yes"),
+        "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 gradient lesph recon yes mhd yes cutoff auto 1.6 " +
+            pair_extra,
+        std::string("pair_coeff * *"), std::string("variable u0 atom 1.0+0.5*sin(2*PI*x/lx)*cos(2*PI*y/ly)"),
+        std::string("set group all d_u v_u0"), std::string("variable vx0 atom 0.3*sin(2*PI*y/ly)"),
+        std::string("velocity all set v_vx0 0 0"), std::string("variable bx atom 0.8+0.2*sin(2*PI*z/lz)"),
+        std::string("variable by atom 0.3*cos(2*PI*x/lx)"), std::string("set group all d2_B[1] v_bx"),
+        std::string("set group all d2_B[2] v_by")})
+    s.push_back(c);
+  return s;
+}
+}    // namespace
+
+struct BadValue {
+  const char *name;
+  std::string pair_extra;
+  bool rmass;
+  std::vector<std::string> cmds;
+  std::vector<std::string> expect;    // every one in the message
+};
+class MHDBadValue : public ::testing::TestWithParam<BadValue> {};
+
+// Before issue 23 each of these named a neighbour of atom 17 (234, 29, 663, 995) and blamed
+// "the artificial viscosity overflows" (v, one huge B, a uniform huge B, a tiny mass), quoted a
+// finite force for a non-finite du/dt (u, a huge mass), or ran on silently (psi never checked)
+TEST_P(MHDBadValue, IsNamedOnItsAtomWithTheQuantity)
+{
+  const auto &c = GetParam();
+  const std::string msg = error_of(bad_value_scene(c.pair_extra, c.rmass), c.cmds);
+  for (const auto &e : c.expect) EXPECT_NE(msg.find(e), std::string::npos) << c.name << ": '" << e << "' in " << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    MHD, MHDBadValue,
+    ::testing::Values(
+        BadValue{"huge_velocity", "", false, {"set atom 17 vx 1e150", "run 5 post no"},
+                 {"atom 17 has a velocity v = (1e+150, 0, 0) for which the artificial viscosity"}},
+        BadValue{"overflowing_velocity", "", false, {"set atom 17 vx 1e200", "run 5 post no"},
+                 {"atom 17 has a non-finite kinetic energy", "1e+200"}},
+        BadValue{"huge_field_one_atom", "", false, {"set atom 17 d2_B[1] 1e100", "run 5 post no"},
+                 {"atom 17 has a magnetic field d2_B = (1e+100"}},
+        BadValue{"huge_uniform_field", "", false, {"set group all d2_B[1] 1e100", "run 5 post no"},
+                 {"has a magnetic field d2_B = (1e+100", "is the largest term of the non-finite force"}},
+        BadValue{"overflowing_uniform_field", "", false, {"set group all d2_B[1] 1e160", "run 5 post no"},
+                 {"has a non-finite magnetic energy density B^2/2 = inf: d2_B = (1e+160"}},
+        BadValue{"overflowing_psi", "", false, {"set atom 17 d_psi 1e300", "run 5 post no"},
+                 {"atom 17 has a non-finite cleaning energy", "1e+300"}},
+        BadValue{"huge_u", "", false, {"set atom 17 d_u 1e300", "run 5 post no"},
+                 {"atom 17 has u = 1e+300", "pressure force"}},
+        BadValue{"tiny_mass_number_density", "density number", true, {"set atom 17 mass 1e-300", "run 5 post no"},
+                 {"atom 17 has a density d_rho = ", "(mass 1e-300)"}},
+        BadValue{"huge_mass", "", true, {"set atom 17 mass 1e300", "run 5 post no"}, {"atom 17 has a mass m = 1e+300"}},
+        BadValue{"huge_mass_number_density", "density number", true, {"set atom 17 mass 1e300", "run 5 post no"},
+                 {"atom 17 has a mass m = 1e+300"}},
+        BadValue{"overflowing_clean_sigma", "clean_sigma 1.7e308", false, {"run 5 post no"},
+                 {"has a non-finite cleaning damping rate", "clean_sigma = 1.7e+308 is too large"}},
+        BadValue{"overflowing_resist_alpha", "resist_alpha 1e308 resist_speed fast", false, {"run 5 post no"},
+                 {"has a non-finite artificial resistivity rate", "resist_alpha = 1e+308 is too large"}}),
+    [](const auto &info) { return std::string(info.param.name); });
+
+// a NaN that no input command accepts (a fix or a restart could bring it): set in memory
+TEST(MHDBadValue, NonFiniteVelocityAndPsiAreNamedOnTheirAtom)
+{
+  for (const char *what : {"v", "psi"}) {
+    Lmp l;
+    l.cmds(bad_value_scene(""));
+    l.cmd("run 0 post no");
+    auto *atom = l.lmp->atom;
+    const int i = atom->map(17);
+    ASSERT_GE(i, 0);
+    int flag, cols;
+    if (std::string(what) == "v") atom->v[i][1] = std::nan("");
+    else atom->dvector[atom->find_custom("psi", flag, cols)][i] = std::nan("");
+    std::string msg = "(no error)";
+    try {
+      l.cmd("run 1 post no");
+    } catch (LAMMPS_NS::LAMMPSException &e) {
+      msg = e.what();
+    }
+    const std::string expect = std::string(what) == "v" ? "atom 17 has a non-finite velocity v = (" : "atom 17 has a non-finite cleaning field d_psi";
+    EXPECT_NE(msg.find(expect), std::string::npos) << what << ": " << msg;
+  }
+}

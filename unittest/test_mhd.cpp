@@ -17,6 +17,8 @@
 
 #include "gtest/gtest.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -521,6 +523,69 @@ TEST(Resistivity, ReconstructedJumpOfLinearFieldVanishes)
     EXPECT_LT((jh - dB / 3.0).norm(), 1e-14 * dB.norm());
     // overshooting slopes (3x the jump): the reconstructed jump has the wrong sign -> 0
     EXPECT_EQ(reconstructed_field_jump(Bi, Bj, Mat3(3 * A), Mat3(3 * A), rij), Vec3::Zero());
+  }
+}
+
+// ---------------- the explicit decay rates in the step limit (issue 23) ----------------
+
+TEST(DecayStep, LimitFormula)
+{
+  // min(2 eta, 0.8)/lambda: 0.8/lambda at the default courant 0.4, capped above, inf for lambda 0
+  EXPECT_DOUBLE_EQ(explicit_decay_dt(0.4, 4.0), 0.2);
+  EXPECT_DOUBLE_EQ(explicit_decay_dt(0.2, 4.0), 0.1);
+  EXPECT_DOUBLE_EQ(explicit_decay_dt(1.0, 4.0), 0.2);
+  EXPECT_TRUE(std::isinf(explicit_decay_dt(0.4, 0.0)));
+  // the cleaning rate: sigma c_h/h, and (div v)/2 only where the gas expands
+  EXPECT_DOUBLE_EQ(cleaning_decay_rate(2.0, 3.0, 0.5, -7.0), 12.0);
+  EXPECT_DOUBLE_EQ(cleaning_decay_rate(2.0, 3.0, 0.5, 4.0), 14.0);
+  EXPECT_DOUBLE_EQ(cleaning_decay_rate(0.0, 3.0, 0.5, 0.0), 0.0);
+}
+
+TEST(DecayStep, ResistiveRateIsTheOperatorsDiagonalAndItsStepIsStable)
+{
+  // a random cloud of n particles: the resistive operator L on one component of B (dB_i/dt =
+  // sum_j L_ij B_j, assembled column by column from resistivity_pair_both with unit fields) has
+  // the diagonal -lambda_i = -sum_j V_j rate_ij; the kick-drift-kick (Heun) step at
+  // explicit_decay_dt(courant, max lambda) is stable: every eigenvalue of I + dt L + (dt L)^2/2
+  // has modulus <= 1 (also at the capped courant 1 and at a courant twice the cap, which the
+  // cap keeps at 0.8)
+  std::mt19937 gen(23);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const int n = 12;
+  std::vector<Vec3> x(n), v(n);
+  std::vector<double> V(n), irho(n);
+  for (int i = 0; i < n; ++i) {
+    x[i] = random_vec(gen, 0.0, 1.0), v[i] = random_vec(gen, -1.0, 1.0);
+    V[i] = 0.5 + U(gen), irho[i] = 0.5 + U(gen);
+  }
+  const double alpha = 3.0;
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  std::vector<double> lambda(n, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Vec3 rij = x[i] - x[j];
+      const double r = rij.norm(), gk_r = -(0.3 + U(gen)) * r;    // rhat.gk r < 0, any kernel
+      const double vsig = resistivity_speed_cross(v[i] - v[j], rij, r);
+      // dB_i depends on B_i - B_j: the columns i and j from the unit jumps
+      const ResistivityPair p = resistivity_pair_both(V[i], V[j], irho[i], irho[j], alpha, vsig, gk_r, Vec3::UnitX(),
+                                                      Vec3::UnitX());
+      EXPECT_GE(p.rate, 0.0);
+      EXPECT_NEAR(p.rate, -alpha * vsig * gk_r, 1e-15);
+      L(i, i) += p.dB_i(0), L(i, j) -= p.dB_i(0);
+      L(j, i) += p.dB_j(0), L(j, j) -= p.dB_j(0);
+      lambda[i] += V[j] * p.rate, lambda[j] += V[i] * p.rate;
+    }
+  double lmax = 0.0;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(L(i, i), -lambda[i], 1e-13 * lambda[i]);
+    EXPECT_NEAR(L.row(i).sum(), 0.0, 1e-13 * lambda[i]);
+    lmax = std::max(lmax, lambda[i]);
+  }
+  for (double eta : {0.4, 1.0, 2.0}) {
+    const double dt = explicit_decay_dt(eta, lmax);
+    const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n) + dt * L + 0.5 * dt * dt * L * L;
+    const Eigen::VectorXcd ev = A.eigenvalues();
+    for (int k = 0; k < n; ++k) EXPECT_LE(std::abs(ev(k)), 1.0 + 1e-12) << "eta " << eta;
   }
 }
 

@@ -32,6 +32,27 @@ namespace HypDiffUtil {
     lmp->error->all(FLERR, "{}: atom {} {} {}{}", what, first, detail, vall, hint);
   }
 
+  // The same with a detail text of the owning rank (several values, vectors): every rank passes
+  // the id of the first bad atom it owns (0 if none) and the text that describes it; all ranks
+  // stop with "<what>: atom <id> <text>" of the smallest such id.
+  inline void error_if_bad_atom_text(LAMMPS *lmp, tagint bad, const std::string &text, const std::string &what)
+  {
+    const tagint none = MAXTAGINT;
+    tagint mine = bad > 0 ? bad : none, first;
+    MPI_Allreduce(&mine, &first, 1, MPI_LMP_TAGINT, MPI_MIN, lmp->world);
+    if (first == none) return;
+    int me, root;
+    MPI_Comm_rank(lmp->world, &me);
+    int cand = (mine == first) ? me : MAXSMALLINT;
+    MPI_Allreduce(&cand, &root, 1, MPI_INT, MPI_MIN, lmp->world);
+    int n = (me == root) ? static_cast<int>(text.size()) : 0;
+    MPI_Bcast(&n, 1, MPI_INT, root, lmp->world);
+    std::string msg(n, ' ');
+    if (me == root) msg = text;
+    if (n > 0) MPI_Bcast(&msg[0], n, MPI_CHAR, root, lmp->world);
+    lmp->error->all(FLERR, "{}: atom {} {}", what, first, msg);
+  }
+
   // The active pair hypdiff engine (pair_style hypdiff or a derived style), also as the one
   // hypdiff sub-style of pair_style hybrid or hybrid/overlay; nullptr if none.
   PairHypDiff *engine(LAMMPS *lmp);

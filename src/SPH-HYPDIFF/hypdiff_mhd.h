@@ -44,6 +44,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace HypDiff {
 
@@ -118,6 +119,28 @@ inline double cleaning_rate(double psit, double ch, double divB, double divv, do
   return -ch * divB - psit * sigma * ch / h - 0.5 * psit * divv;
 }
 
+// ---- the explicit decay rates in the step limit ----
+// fix hypdiff/fluid integrates B and psit with its kick-drift-kick, which on a decaying mode
+// dq/dt = -lambda q is Heun's method, stable for lambda dt <= 2. Two rates of the MHD terms are
+// not in the pair Courant step:
+//  - cleaning: the damping sigma c_h/h and, where the gas expands, (div v)/2 (a compression,
+//    div v < 0, makes psit grow: the physical adiabatic term, not a decay). Coupled to the
+//    cleaning wave it is stiffer than alone: the test glass (examples of unittest lammps_mhd)
+//    becomes unstable at sigma c_h dt/h ~ 1.4 and is stable at 1.0;
+//  - artificial resistivity: lambda_i = sum_j V_j rate_ij (ResistivityPair::rate); the operator's
+//    eigenvalues lie in [-2 lambda_i, 0] (Gershgorin), and the glass becomes unstable at
+//    lambda dt ~ 1 (alpha_B 10 and 100, both signal speeds) and is stable at 0.8.
+// Both are held at lambda dt <= min(2 eta, 0.8), eta = courant (0.8 at the default 0.4; the
+// cap keeps a larger courant inside the measured stable range).
+inline double cleaning_decay_rate(double sigma, double ch, double h, double divv)
+{
+  return sigma * ch / h + 0.5 * std::max(divv, 0.0);
+}
+inline double explicit_decay_dt(double eta, double lambda)
+{
+  return lambda > 0.0 ? std::min(2.0 * eta, 0.8) / lambda : std::numeric_limits<double>::infinity();
+}
+
 // ---- artificial resistivity ----
 // v_sig,B = |v_ij x rhat|
 HYPDIFF_PAIR_INLINE double resistivity_speed_cross(const Vec3 &vij, const Vec3 &rij, double r)
@@ -144,6 +167,12 @@ HYPDIFF_PAIR_INLINE Vec3 reconstructed_field_jump(const Vec3 &Bi, const Vec3 &Bj
 struct ResistivityPair {
   Vec3 dB_i = Vec3::Zero(), dB_j = Vec3::Zero();
   double du_i = 0.0, du_j = 0.0;    // heating (>= 0)
+  // the pair's coupling -alpha_B v_sig,B rhat.gk_ij (>= 0): dB_i/dt = -sum_j V_j rate (B_i - B_j)
+  // without reconstruction, so the resistive operator on B has the diagonal -lambda_i,
+  // lambda_i = sum_j V_j rate_ij, and its off-diagonal row sum is lambda_i: by Gershgorin every
+  // eigenvalue lies in [-2 lambda_i, 0] (the reconstructed jump is never larger than the raw one,
+  // so recon yes stays inside that bound); the step limit is explicit_decay_dt(eta, lambda_i)
+  double rate = 0.0;
 };
 // gk_r = rhat.gk_ij (<= 0 for a monotonic kernel), vsig = v_sig,B, dB = B_i - B_j, dBs = dB* (or
 // dB); V = m/rho and inv_rho = 1/rho of both particles
@@ -153,6 +182,7 @@ HYPDIFF_PAIR_INLINE ResistivityPair resistivity_pair_both(double Vi, double Vj, 
 {
   ResistivityPair out;
   const double k = alpha_B * vsig * gk_r;
+  out.rate = -k;
   out.dB_i = (k * Vj) * dBs;
   out.dB_j = (-k * Vi) * dBs;
   // m_j/(rho_i rho_j) = V_j/rho_i

@@ -29,7 +29,7 @@ using namespace HypDiff;
 PairHypDiffHydro::PairHypDiffHydro(LAMMPS *lmp) : PairHypDiff(lmp)
 {
   comm_forward = 19;    // the largest stage: M_v, Balsara f, M_B (mhd yes, recon yes)
-  comm_reverse = 4;     // du/dt (and dB/dt with mhd yes) of ghosts
+  comm_reverse = 5;     // du/dt (and dB/dt, the resistive rate with mhd yes) of ghosts
   // compute pair hypdiff/hydro: [1] thermal energy sum m u, [2] magnetic energy sum m B^2/(2 rho)
   nextra = 2;
   pvector = new double[nextra];
@@ -247,23 +247,64 @@ void PairHypDiffHydro::prepare_state()
   }
   if (mhd) {
     const double *B = fluid->field_predicted(field_B);
-    tagint badb = 0;
-    double badval = 0.0;
-    for (int i = 0; i < nlocal; ++i) {
+    for (int i = 0; i < nlocal; ++i)
       bstate[i][0] = B[3 * i], bstate[i][1] = B[3 * i + 1], bstate[i][2] = B[3 * i + 2];
-      const double b2 = B[3 * i] * B[3 * i] + B[3 * i + 1] * B[3 * i + 1] + B[3 * i + 2] * B[3 * i + 2];
-      if (!badb && !std::isfinite(b2)) badb = atom->tag[i], badval = b2;
-    }
-    // a NaN or inf B would spread to every neighbour in one step and be blamed on them
-    HypDiffUtil::error_if_bad_atom(lmp, badb, badval, "pair_style hypdiff/hydro mhd yes",
-                                   "has a non-finite magnetic field d2_B: |B|^2 =");
     if (clean) {
       const double *psi = fluid->field_predicted(field_psi);
       for (int i = 0; i < nlocal; ++i) psistate[i] = psi[i];
     }
   }
+  check_inputs();
   hydro_stage = STAGE_STATE;
   comm->forward_comm(this, comm_state_size());
+}
+
+/* ----------------------------------------------------------------------
+   the inputs of every pair term, per particle, before any pair term sees them: a bad value on
+   one atom spreads to its neighbours in one pass and would be blamed on them. v, u, m, rho and
+   h (and B, psi with MHD) finite, u and m positive, and the squares that the pair terms take
+   (v^2 in the viscosity, B^2 in the stress, the cleaning energy psi^2) finite. Local atoms: a
+   ghost is checked by its owner.
+------------------------------------------------------------------------- */
+
+void PairHypDiffHydro::check_inputs()
+{
+  const int nlocal = atom->nlocal;
+  const double *h = fluid->h();
+  const double *rho = fluid->rho();
+  const auto finite3 = [](const double *a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); };
+  const auto sq3 = [](const double *a) { return a[0] * a[0] + a[1] * a[1] + a[2] * a[2]; };
+  tagint bad = 0;
+  std::string text;
+  for (int i = 0; i < nlocal && !bad; ++i) {
+    const double *v = vstate[i];
+    const double m = mass_of(i);
+    if (!finite3(v))
+      text = fmt::format("has a non-finite velocity v = ({}, {}, {})", v[0], v[1], v[2]);
+    else if (!std::isfinite(sq3(v)))
+      text = fmt::format("has a non-finite kinetic energy v^2/2 = inf: v = ({}, {}, {})", v[0], v[1], v[2]);
+    else if (!(ustate[i] > 0.0))
+      text = fmt::format("needs u > 0 (ideal gas), has u = {}", ustate[i]);
+    else if (!std::isfinite(ustate[i]))
+      text = fmt::format("has a non-finite thermal energy u = {}", ustate[i]);
+    else if (!(m > 0.0) || !std::isfinite(m))
+      text = fmt::format("needs a positive finite mass, has m = {}", m);
+    else if (!(rho[i] > 0.0) || !std::isfinite(rho[i]))
+      text = fmt::format("has a density d_rho = {} that is not positive and finite (mass m = {})", rho[i], m);
+    else if (!(h[i] > 0.0) || !std::isfinite(h[i]))
+      text = fmt::format("has a smoothing length d_h = {} that is not positive and finite", h[i]);
+    else if (mhd && !finite3(bstate[i]))
+      text = fmt::format("has a non-finite magnetic field d2_B = ({}, {}, {})", bstate[i][0], bstate[i][1], bstate[i][2]);
+    else if (mhd && !std::isfinite(sq3(bstate[i])))
+      text = fmt::format("has a non-finite magnetic energy density B^2/2 = inf: d2_B = ({}, {}, {})",
+                         bstate[i][0], bstate[i][1], bstate[i][2]);
+    else if (mhd && clean && !std::isfinite(psistate[i]))
+      text = fmt::format("has a non-finite cleaning field d_psi = psi/c_h = {}", psistate[i]);
+    else if (mhd && clean && !std::isfinite(psistate[i] * psistate[i]))
+      text = fmt::format("has a non-finite cleaning energy density (psi/c_h)^2/2 = inf: d_psi = {}", psistate[i]);
+    if (!text.empty()) bad = atom->tag[i];
+  }
+  HypDiffUtil::error_if_bad_atom_text(lmp, bad, text, "pair_style hypdiff/hydro");
 }
 
 /* ----------------------------------------------------------------------
@@ -312,6 +353,14 @@ void PairHypDiffHydro::gradient_pass()
         const Vec3 Bi(bstate[i][0], bstate[i][1], bstate[i][2]);
         const double ch = fast_speed(c, Bi, rho[i]);
         dpsidt[i] = cleaning_rate(psistate[i], ch, divb[i], divv, h[i], clean_sigma);
+        // the damping (and the expansion term) are explicit decay rates: in the step limit
+        const double lambda = cleaning_decay_rate(clean_sigma, ch, h[i], divv);
+        if (std::isfinite(lambda)) dt_clean_local = std::min(dt_clean_local, explicit_decay_dt(courant, lambda));
+        else if (!bad_decay_atom && std::isfinite(ch) && std::isfinite(divv)) {
+          bad_decay_atom = atom->tag[i];
+          bad_decay_text = fmt::format("has a non-finite cleaning damping rate clean_sigma c_h/h = {} (clean_sigma "
+                                       "= {} is too large; c_h = {}, h = {})", lambda, clean_sigma, ch, h[i]);
+        }
       }
     }
   }
@@ -356,7 +405,6 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
   }
   for (int ii = 0; ii < half_list->inum; ++ii) {
     const int i = half_list->ilist[ii];
-    if (!(ustate[i] > 0.0) && !bad_u_atom) bad_u_atom = atom->tag[i], bad_u_value = ustate[i];
     const double Pi = pres[i], ci = csnd[i], hi = h[i], rhoi = rho[i], mi = mass_of(i);
     const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
     Mat3 Mi;
@@ -365,7 +413,7 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
     const double *Ci = cmat[i];    // packed C_i (LESPH)
     const double fi = use_grad ? vgrad[i][9] : 1.0;
     Vec3 force_i = Vec3::Zero();
-    double du_i = 0.0;
+    double du_i = 0.0, lambda_i = 0.0;
     // MHD state of i
     Vec3 Bi = Vec3::Zero(), dB_i = Vec3::Zero();
     Mat3 MBi;
@@ -459,6 +507,8 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
           dB_j += rp.dB_j;
           du_i += rp.du_i;
           dudt_hydro[j] += rp.du_j;
+          lambda_i += Vj * rp.rate;
+          resist_rate[j] += Vi * rp.rate;
         }
         dBdt[j][0] += dB_j(0), dBdt[j][1] += dB_j(1), dBdt[j][2] += dB_j(2);
       }
@@ -481,6 +531,7 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
     e_th += e_i;
     if constexpr (MHD) {
       dBdt[i][0] += dB_i(0), dBdt[i][1] += dB_i(1), dBdt[i][2] += dB_i(2);
+      if (resist) resist_rate[i] += lambda_i;
       const double em = mi * magnetic_energy_density(Bi) / rhoi;
       e_mag += em;
       e_i += em;
@@ -495,64 +546,418 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
 }
 
 /* ----------------------------------------------------------------------
-   a signal speed, viscosity or force that overflows (a huge gamma, av_alpha, av_beta) would give
-   a zero step limit, which leaves the step where it was, and end in a misleading cutoff error
-   or lost atoms: report the keyword and the atom
+   after the pair loop: a signal speed, rate or step limit that is not finite (a huge gamma,
+   av_alpha, av_beta, clean_sigma, resist_alpha, or an absurd but finite value of one atom) would
+   give a zero step limit, which leaves the step where it was, and end in a misleading cutoff
+   error or lost atoms. Report the keyword, or the atom whose value overflows a pair term, the
+   quantity and its value (diagnose_pairs), not the neighbour it spoiled.
 ------------------------------------------------------------------------- */
 
 void PairHypDiffHydro::check_overflow()
 {
   const int nlocal = atom->nlocal;
   double **f = atom->f;
-  tagint bad_c = 0, bad_f = 0;
-  double bad_cval = 0.0, bad_fval = 0.0;
-  for (int i = 0; i < nlocal && !bad_c; ++i)
-    if (!std::isfinite(csnd[i])) bad_c = atom->tag[i], bad_cval = csnd[i];
-  for (int i = 0; i < nlocal && !bad_f; ++i) {
+  // an explicit decay rate that overflows (found where the step limit is made)
+  HypDiffUtil::error_if_bad_atom_text(lmp, bad_decay_atom, bad_decay_text, "pair_style hypdiff/hydro");
+  tagint bad = 0;
+  int bad_q = -1;
+  std::string text;
+  for (int i = 0; i < nlocal && !bad; ++i) {
     const double fn = std::sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]);
-    if (!std::isfinite(fn) || !std::isfinite(dudt_hydro[i])) bad_f = atom->tag[i], bad_fval = fn;
+    if (!std::isfinite(fn))
+      bad_q = RATE_FORCE, text = fmt::format("gets a non-finite force f = ({}, {}, {})", f[i][0], f[i][1], f[i][2]);
+    else if (!std::isfinite(dudt_hydro[i]))
+      bad_q = RATE_U, text = fmt::format("gets a non-finite du/dt = {} (|f| = {})", dudt_hydro[i], fn);
+    else if (mhd && !(std::isfinite(dBdt[i][0]) && std::isfinite(dBdt[i][1]) && std::isfinite(dBdt[i][2])))
+      bad_q = RATE_B, text = fmt::format("gets a non-finite dB/dt = ({}, {}, {})", dBdt[i][0], dBdt[i][1], dBdt[i][2]);
+    else if (mhd && clean && !std::isfinite(dpsidt[i]))
+      bad_q = RATE_PSI, text = fmt::format("gets a non-finite d(psi/c_h)/dt = {} (div B = {}, c_h = {})",
+                                           dpsidt[i], divb[i], csnd[i]);
+    if (bad_q >= 0) bad = atom->tag[i];
   }
-  int flags[4] = {bad_c ? 1 : 0, !(dt_courant_local > 0.0) ? 1 : 0, std::isfinite(visc_max) ? 0 : 1,
-                  bad_f ? 1 : 0};
-  int any[4];
-  MPI_Allreduce(flags, any, 4, MPI_INT, MPI_MAX, world);
-  if (!(any[0] || any[1] || any[2] || any[3])) return;
-  // the sound (fast) speed of an atom overflows: gamma (or u, or B) too large
-  if (any[0])
-    HypDiffUtil::error_if_bad_atom(
-        lmp, bad_c, bad_cval, "pair_style hypdiff/hydro",
-        fmt::format("has a non-finite signal speed (gamma = {}{}); gamma (or u{}) is too large: c_s =",
-                    gamma, mhd ? ", mhd yes" : "", mhd ? ", B" : ""));
-  const std::string visc = fmt::format("the artificial viscosity overflows: av_alpha = {} or av_beta = {} "
-                                       "is too large", av_alpha, av_beta);
-  // a non-finite force: the viscosity's doing where Pi_ij outweighs the pressure term P/rho^2
-  if (any[3] && !any[2]) {
-    const double *rho = fluid->rho();
-    double loc[2] = {visc_max, 0.0}, all[2];
-    for (int i = 0; i < nlocal; ++i) loc[1] = std::max(loc[1], pres[i] / (rho[i] * rho[i]));
-    MPI_Allreduce(loc, all, 2, MPI_DOUBLE, MPI_MAX, world);
-    if (all[0] > all[1]) any[2] = 1;
+  int flags[3] = {bad ? 1 : 0, !(dt_courant_local > 0.0) ? 1 : 0, std::isfinite(visc_max) ? 0 : 1};
+  int any[3];
+  MPI_Allreduce(flags, any, 3, MPI_INT, MPI_MAX, world);
+  if (!(any[0] || any[1] || any[2])) return;
+  // the atom with the non-finite rate that the diagnosis explains when no single term overflows:
+  // the smallest such id, and which rate
+  const tagint none = MAXTAGINT;
+  tagint mine = bad ? bad : none, target;
+  MPI_Allreduce(&mine, &target, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  int q = (bad && bad == target) ? bad_q : -1, target_q;
+  MPI_Allreduce(&q, &target_q, 1, MPI_INT, MPI_MAX, world);
+  diagnose(target == none ? 0 : target, target_q);
+  // nothing to blame on one pair term
+  HypDiffUtil::error_if_bad_atom_text(lmp, bad, text + " (u, v" + std::string(mhd ? ", B or psi" : " or the masses") +
+                                      " too large?)", "pair_style hypdiff/hydro");
+  error->all(FLERR, "pair_style hypdiff/hydro: the Courant step limit is not > 0 (a signal speed or the "
+             "viscosity overflows: gamma = {}, av_alpha = {}, av_beta = {})", gamma, av_alpha, av_beta);
+}
+
+/* ----------------------------------------------------------------------
+   at the setup of a run: a clean_sigma or resist_alpha whose step limit is far below the pair
+   Courant step makes the run crawl (every value is stable: the limit follows it); say so once
+------------------------------------------------------------------------- */
+
+void PairHypDiffHydro::warn_decay_limits()
+{
+  double loc[3] = {dt_courant_local, dt_clean_local, dt_resist_local}, all[3];
+  MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_MIN, world);
+  if (comm->me != 0 || !std::isfinite(all[0])) return;
+  if (all[1] < 0.01 * all[0])
+    error->warning(FLERR, "pair_style hypdiff/hydro: the cleaning damping clean_sigma = {} limits the step to {}, "
+                   "{:.3g} times below the pair Courant step {}", clean_sigma, all[1], all[0] / all[1], all[0]);
+  if (all[2] < 0.01 * all[0])
+    error->warning(FLERR, "pair_style hypdiff/hydro: the artificial resistivity resist_alpha = {} limits the step "
+                   "to {}, {:.3g} times below the pair Courant step {}", resist_alpha, all[2], all[0] / all[2], all[0]);
+}
+
+/* ----------------------------------------------------------------------
+   the rare path after a failure: every pair term of the force pass again, each on its own. The
+   first one that is not finite is explained; if none is (their sum over the neighbours
+   overflows), the largest contribution to the non-finite rate of the target atom is. A term is
+   blamed on a keyword when it is finite (or 1e3 times smaller) with the keyword's default
+   (av_alpha, av_beta, resist_alpha), else on the atom of the pair with the larger value of the
+   quantity the term overflows on (v, the signal speed from u or B, u and rho, B, psi), named
+   with its value. Per atom first: div B and the velocity gradient (Balsara factor) of an atom
+   overflow on the largest field of its neighbourhood, and so does a d(psi/c_h)/dt.
+------------------------------------------------------------------------- */
+
+std::string PairHypDiffHydro::describe_speed(int a) const
+{
+  const double *rho = fluid->rho();
+  const double cs = ideal_gas_sound_speed(ustate[a], gamma);
+  if (mhd) {
+    const double va2 = alfven_speed_sq(Vec3(bstate[a][0], bstate[a][1], bstate[a][2]), rho[a]);
+    if (!(va2 <= cs * cs))
+      return fmt::format("has a fast magnetosonic speed c = {} from its magnetic field d2_B = ({}, {}, {}) and "
+                         "density d_rho = {} (mass {})", csnd[a], bstate[a][0], bstate[a][1], bstate[a][2], rho[a],
+                         mass_of(a));
   }
-  if (any[2] && any[3])
-    HypDiffUtil::error_if_bad_atom(lmp, bad_f, bad_fval, "pair_style hypdiff/hydro",
-                                   "gets a non-finite force (" + visc + "): |f| =");
-  if (any[1] || any[2])
-    error->all(FLERR, "pair_style hypdiff/hydro: the Courant step limit is not > 0: {}", visc);
-  HypDiffUtil::error_if_bad_atom(lmp, bad_f, bad_fval, "pair_style hypdiff/hydro",
-                                 "gets a non-finite force or du/dt (u or B too large?): |f| =");
+  return fmt::format("has a sound speed c_s = {} from u = {} (gamma = {}, d_rho = {})", cs, ustate[a], gamma, rho[a]);
+}
+
+void PairHypDiffHydro::diagnose(tagint target, int target_q)
+{
+  const bool lesph = gradient == Gradient::LESPH;
+  if (lesph) {
+    if (recon) mhd ? diagnose_pairs<true, true, true>(target, target_q) : diagnose_pairs<true, true, false>(target, target_q);
+    else mhd ? diagnose_pairs<true, false, true>(target, target_q) : diagnose_pairs<true, false, false>(target, target_q);
+  } else {
+    if (recon) mhd ? diagnose_pairs<false, true, true>(target, target_q) : diagnose_pairs<false, true, false>(target, target_q);
+    else mhd ? diagnose_pairs<false, false, true>(target, target_q) : diagnose_pairs<false, false, false>(target, target_q);
+  }
+}
+
+namespace {
+// the largest |component| (inf for NaN): no overflow in a norm of huge finite values
+double magnitude(double a) { return std::isnan(a) ? std::numeric_limits<double>::infinity() : std::fabs(a); }
+double magnitude(const Vec3 &a) { return std::max({magnitude(a(0)), magnitude(a(1)), magnitude(a(2))}); }
+}    // namespace
+
+template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::diagnose_pairs(tagint target, int target_q)
+{
+  constexpr double INF = std::numeric_limits<double>::infinity();
+  const double *h = fluid->h();
+  const double *rho = fluid->rho();
+  double **x = atom->x;
+  const tagint *tag = atom->tag;
+  const bool use_grad = balsara || recon || (MHD && clean);
+  const auto vstr = [](double **a, int i) { return fmt::format("({}, {}, {})", a[i][0], a[i][1], a[i][2]); };
+  const auto vmag = [](double **a, int i) { return magnitude(Vec3(a[i][0], a[i][1], a[i][2])); };
+  tagint bad = 0;
+  std::string text;
+
+  // ---- per atom: div B, the velocity gradient, d(psi/c_h)/dt ----
+  const int tl = target ? atom->map(target) : -1;
+  for (int ii = 0; ii < list->inum && !bad; ++ii) {
+    const int i = list->ilist[ii];
+    const bool bad_divb = MHD && !std::isfinite(divb[i]);
+    const bool bad_vgrad = use_grad && !std::isfinite(vgrad[i][9]);
+    const bool bad_psi = MHD && clean && i == tl && target_q == RATE_PSI;
+    if (!bad_divb && !bad_vgrad && !bad_psi) continue;
+    const bool field = bad_divb || bad_psi;
+    int a = i;
+    double qa = field ? vmag(bstate, i) : vmag(vstate, i);
+    for (int k = 0; k < list->numneigh[i]; ++k) {
+      const int j = list->firstneigh[i][k] & NEIGHMASK;
+      const double qj = field ? vmag(bstate, j) : vmag(vstate, j);
+      if (qj > qa) a = j, qa = qj;
+    }
+    bad = tag[a];
+    if (bad_divb)
+      text = fmt::format("has a magnetic field d2_B = {} for which div B of atom {} overflows (div B = {})",
+                         vstr(bstate, a), tag[i], divb[i]);
+    else if (bad_vgrad)
+      text = fmt::format("has a velocity v = {} for which the velocity gradient of atom {} overflows (Balsara "
+                         "factor {})", vstr(vstate, a), tag[i], vgrad[i][9]);
+    else
+      text = fmt::format("has a magnetic field d2_B = {} for which the cleaning rate c_h div B of atom {} overflows "
+                         "(d(psi/c_h)/dt = {}, div B = {}, c_h = {})", vstr(bstate, a), tag[i], dpsidt[i], divb[i],
+                         csnd[i]);
+  }
+  HypDiffUtil::error_if_bad_atom_text(lmp, bad, text, "pair_style hypdiff/hydro");
+
+  // ---- the pair terms ----
+  // for each pair: the terms' magnitudes; the first non-finite term (rank order), and the
+  // largest contribution to the target atom's non-finite rate
+  struct Found {
+    int term = -1, i = -1, j = -1;
+    bool param = false;    // the keyword, not a value
+    double mag = -1.0;
+  } first, largest;
+  const double alpha1 = std::min(av_alpha, 1.0), beta1 = std::min(av_beta, 2.0);
+  for (int ii = 0; ii < half_list->inum && first.term < 0; ++ii) {
+    const int i = half_list->ilist[ii];
+    const double hi = h[i], rhoi = rho[i], mi = mass_of(i), ci = csnd[i];
+    const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
+    const double fi = use_grad ? vgrad[i][9] : 1.0;
+    const int npair = interacting_neighbours(i, half_list, pair_j);
+    for (int k = 0; k < npair && first.term < 0; ++k) {
+      const int j = pair_j[k];
+      const int side = (target && tag[i] == target) ? 0 : (target && tag[j] == target) ? 1 : -1;
+      const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+      const double rsq = rij.squaredNorm(), r = std::sqrt(rsq);
+      const double wi = 0.5 * kernel.dw_dr(r, hi) / r, wj = 0.5 * kernel.dw_dr(r, h[j]) / r;
+      PairGradientParts parts;
+      Vec3 gbar;
+      if constexpr (MHD) {
+        parts = pair_gradient_parts<LESPH>(cmat[i], cmat[j], rij);
+        gbar = parts.gbar(wi, wj);
+      } else {
+        gbar = pair_gradient<LESPH>(wi, cmat[i], wj, cmat[j], rij);
+      }
+      const Vec3 vj(vstate[j][0], vstate[j][1], vstate[j][2]);
+      const Vec3 vij = vi - vj;
+      const double hbar = 0.5 * (hi + h[j]), mj = mass_of(j), cj = csnd[j];
+      // term: magnitude of all its outputs (inf if one is not finite), its contribution to the
+      // target's rate (side 0: i, 1: j), and whether the keyword's default makes it finite/small
+      const auto note = [&](int term, double all, double contrib, double all_default) {
+        const bool param = all_default < INF && (!(all < INF) || 1e3 * all_default < all);
+        if (!(all < INF) && first.term < 0) first = {term, i, j, param, all};
+        if (side >= 0 && contrib > largest.mag) largest = {term, i, j, param, contrib};
+      };
+      if (!(magnitude(gbar) < INF)) {
+        note(TERM_GRADIENT, INF, INF, INF);
+        break;
+      }
+      const HydroPairBoth p0 = hydro_pair_both(mi, mj, rhoi, rho[j], pres[i], pres[j], vij, gbar, 0.0);
+      {
+        const double all = std::max({magnitude(p0.f_i), magnitude(p0.du_i), magnitude(p0.du_j)});
+        const double c = target_q == RATE_FORCE ? magnitude(p0.f_i) : target_q == RATE_U ? magnitude(side ? p0.du_j : p0.du_i) : -1.0;
+        note(TERM_PRESSURE, all, c, INF);
+      }
+      double vr = vij.dot(rij);
+      if constexpr (RECON) {
+        if (vr < 0.0) {
+          const Mat3 Mi = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(vgrad[i]);
+          const Mat3 Mj = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(vgrad[j]);
+          vr = reconstructed_velocity_difference(vi, vj, Mi, Mj, rij).dot(rij);
+        }
+      }
+      const double mu = av_mu(hbar, vr, rsq);
+      if (mu < 0.0 || !std::isfinite(mu)) {
+        const double fbar = 0.5 * (fi + (use_grad ? vgrad[j][9] : 1.0));
+        const double cbar = 0.5 * (ci + cj), rhobar = 0.5 * (rhoi + rho[j]);
+        const auto visc_term = [&](double alpha, double beta, double &contrib) {
+          const double visc = av_pi(mu, cbar, rhobar, alpha, beta, fbar);
+          const HydroPairBoth p = hydro_pair_both(mi, mj, rhoi, rho[j], pres[i], pres[j], vij, gbar, visc);
+          const Vec3 fv = p.f_i - p0.f_i;
+          const double dui = p.du_i - p0.du_i, duj = p.du_j - p0.du_j;
+          contrib = target_q == RATE_FORCE ? magnitude(fv) : target_q == RATE_U ? magnitude(side ? duj : dui) : -1.0;
+          return std::max({magnitude(visc), magnitude(fv), magnitude(dui), magnitude(duj)});
+        };
+        double c, c1;
+        const double all = visc_term(av_alpha, av_beta, c);
+        const double all1 = (alpha1 < av_alpha || beta1 < av_beta) ? visc_term(alpha1, beta1, c1) : INF;
+        note(TERM_VISCOSITY, all, c, all1);
+        if (first.term == TERM_VISCOSITY || (largest.term == TERM_VISCOSITY && largest.i == i && largest.j == j))
+          visc_quadratic = !(av_beta * mu * mu < av_alpha * cbar * std::fabs(mu));
+      }
+      if constexpr (MHD) {
+        const Vec3 Bi(bstate[i][0], bstate[i][1], bstate[i][2]), Bj(bstate[j][0], bstate[j][1], bstate[j][2]);
+        const double Vi = vol[i], Vj = vol[j];
+        const MHDPairBoth m = mhd_pair_both(Vi, Vj, Bi, Bj, vij, gbar);
+        note(TERM_STRESS, magnitude(m.f_i), target_q == RATE_FORCE ? magnitude(m.f_i) : -1.0, INF);
+        note(TERM_INDUCTION, std::max(magnitude(m.dB_i), magnitude(m.dB_j)),
+             target_q == RATE_B ? magnitude(side ? m.dB_j : m.dB_i) : -1.0, INF);
+        if (tensile) {
+          const TensilePair t = tensile_correction_both(Vi, Vj, Bi, Bj, gbar, fbeta[i], fbeta[j]);
+          note(TERM_TENSILE, std::max(magnitude(t.f_i), magnitude(t.f_j)),
+               target_q == RATE_FORCE ? magnitude(side ? t.f_j : t.f_i) : -1.0, INF);
+        }
+        if (clean) {
+          const CleaningPair c = cleaning_pair_both(Vi, Vj, ci * psistate[i], cj * psistate[j],
+                                                    (2.0 * wi) * parts.Ci_r, (2.0 * wj) * parts.Cj_r);
+          note(TERM_CLEANING, std::max(magnitude(c.dB_i), magnitude(c.dB_j)),
+               target_q == RATE_B ? magnitude(side ? c.dB_j : c.dB_i) : -1.0, INF);
+        }
+        if (resist_alpha > 0.0) {
+          const double vsig = resist_speed == ResistSpeed::CROSS ? resistivity_speed_cross(vij, rij, r) : 0.5 * (ci + cj);
+          const Vec3 dB = Bi - Bj;
+          const auto res_term = [&](double alpha, double &contrib) {
+            const ResistivityPair rp =
+                resistivity_pair_both(Vi, Vj, inv_rho[i], inv_rho[j], alpha, vsig, (wi + wj) * r, dB, dB);
+            contrib = target_q == RATE_B ? magnitude(side ? rp.dB_j : rp.dB_i)
+                : target_q == RATE_U     ? magnitude(side ? rp.du_j : rp.du_i)
+                                         : -1.0;
+            return std::max({magnitude(rp.dB_i), magnitude(rp.dB_j), magnitude(rp.du_i), magnitude(rp.du_j),
+                             magnitude(rp.rate)});
+          };
+          double c, c1;
+          const double all = res_term(resist_alpha, c);
+          note(TERM_RESISTIVITY, all, c, resist_alpha > 1.0 ? res_term(1.0, c1) : INF);
+        }
+      }
+    }
+  }
+
+  // ---- the culprit of a term ----
+  // The term's candidate quantities (its primary one first), each per atom as a magnitude with
+  // a floor that keeps a legitimately small value (v = 0, B = 0) from looking extreme: the
+  // quantity whose ratio between the two atoms is the largest names the culprit, the atom of the
+  // pair whose value is not typical of its neighbourhood (within 1e3 of the median over i's
+  // neighbours; i is local, its full list is at hand). Below a ratio 1e3 the pair is alike (a
+  // uniform huge B): the primary quantity of atom i.
+  enum { Q_V, Q_C, Q_U, Q_RHO, Q_M, Q_B, Q_PSI };
+  const auto qval = [&](int qk, int a) {
+    switch (qk) {
+      case Q_V: return vmag(vstate, a);
+      case Q_C: return csnd[a];
+      case Q_U: return ustate[a];
+      case Q_RHO: return 1.0 / rho[a];
+      case Q_M: return mass_of(a);
+      case Q_B: return vmag(bstate, a);
+      default: return std::fabs(csnd[a] * psistate[a]);
+    }
+  };
+  const auto ratio = [](double a, double b, double floor) {
+    const double hi = std::max(magnitude(a), magnitude(b)), lo = std::max(std::min(magnitude(a), magnitude(b)), floor);
+    return lo > 0.0 ? hi / lo : (hi > 0.0 ? INF : 1.0);
+  };
+  const auto describe = [&](int qk, int a) -> std::string {
+    switch (qk) {
+      case Q_V: return fmt::format("has a velocity v = {}", vstr(vstate, a));
+      case Q_C: return describe_speed(a);
+      case Q_U: return fmt::format("has u = {} (d_rho = {}, P/rho^2 = {})", ustate[a], rho[a], pres[a] / (rho[a] * rho[a]));
+      case Q_RHO: return fmt::format("has a density d_rho = {} (mass {})", rho[a], mass_of(a));
+      case Q_M: return fmt::format("has a mass m = {} (d_rho = {})", mass_of(a), rho[a]);
+      case Q_B: return fmt::format("has a magnetic field d2_B = {} (d_rho = {})", vstr(bstate, a), rho[a]);
+      default:
+        return fmt::format("has a cleaning field psi = c_h d_psi = {} (d_psi = {}, c_h = {})", csnd[a] * psistate[a],
+                           psistate[a], csnd[a]);
+    }
+  };
+  const auto value_of = [&](int qk, int a) -> std::string {
+    switch (qk) {
+      case Q_V: return "v = " + vstr(vstate, a);
+      case Q_C: return fmt::format("c = {}", csnd[a]);
+      case Q_U: return fmt::format("u = {}", ustate[a]);
+      case Q_RHO: return fmt::format("d_rho = {}", rho[a]);
+      case Q_M: return fmt::format("m = {}", mass_of(a));
+      case Q_B: return "d2_B = " + vstr(bstate, a);
+      default: return fmt::format("psi = {}", csnd[a] * psistate[a]);
+    }
+  };
+  const auto blame = [&](int i, int j, std::initializer_list<int> cands, const char *term, const std::string &how) {
+    // the floors from the smaller sound speed and density of the pair (an outlier's own fast
+    // speed or density would hide it)
+    const double cbar = std::min(ideal_gas_sound_speed(ustate[i], gamma), ideal_gas_sound_speed(ustate[j], gamma));
+    const double sr = std::sqrt(std::min(rho[i], rho[j]));
+    const auto floor_of = [&](int qk) {
+      return qk == Q_V ? cbar : qk == Q_B ? sr * cbar : qk == Q_PSI ? sr * cbar * cbar : 0.0;
+    };
+    int best = *cands.begin();
+    double rbest = 0.0;
+    for (int qk : cands) {
+      const double rq = ratio(qval(qk, i), qval(qk, j), floor_of(qk));
+      if (rq > rbest) best = qk, rbest = rq;
+    }
+    int a = i;
+    if (rbest >= 1e3) {
+      std::vector<double> qn;
+      for (int k = 0; k < list->numneigh[i]; ++k) qn.push_back(qval(best, list->firstneigh[i][k] & NEIGHMASK));
+      if (!qn.empty()) {
+        std::nth_element(qn.begin(), qn.begin() + qn.size() / 2, qn.end());
+        if (ratio(qval(best, i), qn[qn.size() / 2], floor_of(best)) < 1e3) a = j;
+      }
+    } else
+      best = *cands.begin();
+    const int b = a == i ? j : i;
+    bad = tag[a];
+    text = describe(best, a) + fmt::format(" for which the {} with atom {} ({}) {}", term, tag[b], value_of(best, b), how);
+  };
+  const auto explain = [&](const Found &fd, const std::string &how) {
+    const int i = fd.i, j = fd.j;
+    const Vec3 vij(vstate[i][0] - vstate[j][0], vstate[i][1] - vstate[j][1], vstate[i][2] - vstate[j][2]);
+    double va = 0.0;
+    if (MHD)
+      va = std::sqrt(std::max(alfven_speed_sq(Vec3(bstate[i][0], bstate[i][1], bstate[i][2]), rho[i]),
+                              alfven_speed_sq(Vec3(bstate[j][0], bstate[j][1], bstate[j][2]), rho[j])));
+    switch (fd.term) {
+      case TERM_GRADIENT:
+        bad = tag[i];
+        text = fmt::format("has a non-finite pair gradient with atom {} (h = {}, {})", tag[j], h[i], h[j]);
+        break;
+      case TERM_PRESSURE: blame(i, j, {Q_U, Q_RHO, Q_M}, "pressure force", how); break;
+      case TERM_VISCOSITY:
+        if (fd.param) {
+          bad = tag[i];
+          text = fmt::format("gets a non-finite rate (the artificial viscosity overflows: av_alpha = {} or av_beta "
+                             "= {} is too large) in its pair with atom {}", av_alpha, av_beta, tag[j]);
+        } else if (visc_quadratic)    // beta mu^2, |mu| ~ |v_ij|
+          blame(i, j, {Q_V, Q_C, Q_RHO, Q_M}, "artificial viscosity", how);
+        else
+          blame(i, j, {Q_C, Q_V, Q_RHO, Q_M}, "artificial viscosity", how);
+        break;
+      case TERM_STRESS: blame(i, j, {Q_B, Q_RHO, Q_M}, "Maxwell stress", how); break;
+      case TERM_TENSILE: blame(i, j, {Q_B, Q_RHO, Q_M}, "Borve correction", how); break;
+      case TERM_INDUCTION:
+        if (vij.norm() > va) blame(i, j, {Q_V, Q_B, Q_RHO, Q_M}, "induction", how);
+        else blame(i, j, {Q_B, Q_V, Q_RHO, Q_M}, "induction", how);
+        break;
+      case TERM_CLEANING: blame(i, j, {Q_PSI, Q_RHO, Q_M}, "cleaning term", how); break;
+      case TERM_RESISTIVITY:
+        if (fd.param) {
+          bad = tag[i];
+          text = fmt::format("gets a non-finite rate (the artificial resistivity overflows: resist_alpha = {} is too "
+                             "large) in its pair with atom {}", resist_alpha, tag[j]);
+        } else if (resist_speed == ResistSpeed::CROSS && vij.norm() > va)
+          blame(i, j, {Q_V, Q_B, Q_RHO, Q_M}, "artificial resistivity", how);
+        else
+          blame(i, j, {Q_B, resist_speed == ResistSpeed::CROSS ? Q_V : Q_C, Q_RHO, Q_M}, "artificial resistivity", how);
+        break;
+      default: break;
+    }
+  };
+  if (first.term >= 0) explain(first, "overflows");
+  HypDiffUtil::error_if_bad_atom_text(lmp, bad, text, "pair_style hypdiff/hydro");
+  // no single term overflows: the largest contribution to the target's rate
+  double all_mag;
+  MPI_Allreduce(&largest.mag, &all_mag, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (!(all_mag > 0.0)) return;
+  if (largest.term >= 0 && largest.mag == all_mag)
+    explain(largest, fmt::format("is the largest term of the non-finite {} of atom {} (no single pair term "
+                                 "overflows, their sum does: {})", target_q == RATE_FORCE ? "force" : target_q == RATE_U
+                                 ? "du/dt" : "dB/dt", target, fmt::format("{:.3g}", largest.mag)));
+  HypDiffUtil::error_if_bad_atom_text(lmp, bad, text, "pair_style hypdiff/hydro");
 }
 
 void PairHypDiffHydro::force_pass(int, int)
 {
   // ev_init() ran in the engine's compute(): eflag_*/vflag_* and evflag are set
   grow_hydro();
+  dt_clean_local = dt_resist_local = std::numeric_limits<double>::infinity();
+  bad_decay_atom = 0;
+  bad_decay_text.clear();
   prepare_state();
   gradient_pass();
 
   // P and the signal speed (c_s; the fast magnetosonic speed with MHD) once per atom, local and
   // ghost; the rates start at zero for all of them (ghost parts return by reverse comm)
   const double *rho = fluid->rho();
-  const int nall = atom->nlocal + atom->nghost;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
   pres.resize(nall);
   csnd.resize(nall);
   for (int i = 0; i < nall; ++i) {
@@ -573,9 +978,26 @@ void PairHypDiffHydro::force_pass(int, int)
       fbeta[i] = tensile ? tensile_factor(pres[i], B.squaredNorm()) : 0.0;
       dBdt[i][0] = dBdt[i][1] = dBdt[i][2] = 0.0;
     }
+    if (resist_alpha > 0.0) resist_rate.assign(nall, 0.0);
+  }
+  // a signal speed that overflows (gamma, u or B too large): every pair term of the atom would
+  {
+    tagint bad = 0;
+    std::string text;
+    for (int i = 0; i < nlocal && !bad; ++i) {
+      if (std::isfinite(csnd[i])) continue;
+      bad = atom->tag[i];
+      if (!std::isfinite(ideal_gas_sound_speed(ustate[i], gamma)))
+        text = fmt::format("has a non-finite signal speed (gamma = {}{}); gamma (or u) is too large: c_s = {} "
+                           "(u = {})", gamma, mhd ? ", mhd yes" : "", csnd[i], ustate[i]);
+      else
+        text = fmt::format("has a non-finite fast magnetosonic speed sqrt(c_s^2 + B^2/rho) = {}: d2_B = ({}, {}, "
+                           "{}), d_rho = {} (mass {})", csnd[i], bstate[i][0], bstate[i][1], bstate[i][2], rho[i],
+                           mass_of(i));
+    }
+    HypDiffUtil::error_if_bad_atom_text(lmp, bad, text, "pair_style hypdiff/hydro");
   }
 
-  bad_u_atom = 0;
   const bool lesph = gradient == Gradient::LESPH;
   if (lesph) {
     if (recon) mhd ? pair_loop<true, true, true>() : pair_loop<true, true, false>();
@@ -585,9 +1007,22 @@ void PairHypDiffHydro::force_pass(int, int)
     else mhd ? pair_loop<false, false, true>() : pair_loop<false, false, false>();
   }
   comm->reverse_comm(this);
-  HypDiffUtil::error_if_bad_atom(lmp, bad_u_atom, bad_u_value, "pair_style hypdiff/hydro",
-                                 "needs u > 0 (ideal gas), has u =");
+  if (mhd && resist_alpha > 0.0) {
+    // the resistive operator's eigenvalues lie in [-2 lambda_i, 0] (hypdiff_mhd.h): its step
+    for (int i = 0; i < nlocal; ++i) {
+      const double lambda = resist_rate[i];
+      if (std::isfinite(lambda)) dt_resist_local = std::min(dt_resist_local, explicit_decay_dt(courant, lambda));
+      else if (!bad_decay_atom) {
+        bad_decay_atom = atom->tag[i];
+        bad_decay_text = fmt::format("has a non-finite artificial resistivity rate sum_j V_j alpha_B v_sig,B "
+                                     "|rhat.k_ij| = {} (resist_alpha = {} is too large, or v or c_f)", lambda,
+                                     resist_alpha);
+      }
+    }
+  }
+  dt_decay_local = std::min(dt_clean_local, dt_resist_local);
   check_overflow();
+  if (update->setupflag && mhd) warn_decay_limits();
   hydro_stage = STAGE_ENGINE;    // the engine's own comm stages come first in the next evaluation
 }
 
@@ -645,6 +1080,7 @@ int PairHypDiffHydro::pack_reverse_comm(int n, int first, double *buf)
   for (int i = first; i < first + n; ++i) {
     buf[m++] = dudt_hydro[i];
     if (mhd) buf[m++] = dBdt[i][0], buf[m++] = dBdt[i][1], buf[m++] = dBdt[i][2];
+    if (mhd && resist_alpha > 0.0) buf[m++] = resist_rate[i];
   }
   return m;
 }
@@ -656,6 +1092,7 @@ void PairHypDiffHydro::unpack_reverse_comm(int n, int *list_, double *buf)
     const int j = list_[k];
     dudt_hydro[j] += buf[m++];
     if (mhd) dBdt[j][0] += buf[m++], dBdt[j][1] += buf[m++], dBdt[j][2] += buf[m++];
+    if (mhd && resist_alpha > 0.0) resist_rate[j] += buf[m++];
   }
 }
 

@@ -26,7 +26,9 @@ PairStyle(hypdiff/hydro,PairHypDiffHydro);
 #include "hypdiff_physics.h"
 #include "pair_hypdiff.h"
 
+#include <algorithm>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -46,7 +48,7 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
 
   // ---- HypDiff::FluidPhysics: what fix hypdiff/fluid integrates ----
   const double *field_rate(const std::string &name) const override;
-  double step_limit_local() const override { return dt_courant_local; }
+  double step_limit_local() const override { return std::min(dt_courant_local, dt_decay_local); }
   double gas_gamma() const override { return gamma; }
 
   double gamma = 5.0 / 3.0;
@@ -65,6 +67,11 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
 
   // smallest pair Courant step of the last force evaluation (this rank; inf if none)
   double dt_courant_local = std::numeric_limits<double>::infinity();
+  // smallest step of the explicit decay rates (mhd yes: the cleaning damping sigma c_h/h and the
+  // artificial resistivity, hypdiff_mhd.h explicit_decay_dt; this rank; inf if none)
+  double dt_decay_local = std::numeric_limits<double>::infinity();
+  double dt_clean_local = std::numeric_limits<double>::infinity();     // its cleaning part
+  double dt_resist_local = std::numeric_limits<double>::infinity();    // its resistivity part
   double *dudt_hydro = nullptr;    // du/dt of the last force evaluation (local atoms)
   double **dBdt = nullptr;         // dB/dt (mhd yes; local atoms)
   double *dpsidt = nullptr;        // d(psi/c_h)/dt (mhd yes, clean yes; local atoms)
@@ -93,6 +100,7 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   double **bgrad = nullptr;     // M_B (9, row-major dB_a/dx_b) (mhd; local + ghost with recon)
   std::vector<double> pres, csnd;    // P and c_s (c_fast with MHD) of local + ghost atoms
   std::vector<double> vol, inv_rho, fbeta;    // MHD: m/rho, 1/rho, Borve f(beta) of local + ghost atoms
+  std::vector<double> resist_rate;   // MHD, resist_alpha > 0: lambda_i = sum_j V_j rate_ij (local + ghost)
   std::vector<int> pair_j;           // the interacting neighbours of one atom (force pass)
   int field_B = -1, field_psi = -1;  // registry entries of fix hypdiff/fluid (mhd yes)
   enum HydroStage { STAGE_ENGINE, STAGE_STATE, STAGE_GRADIENTS };
@@ -107,10 +115,21 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   bool folds_correction() const override { return gradient == Gradient::SPH && !needs_ghost_cmat(); }
   std::vector<double> xmoment;    // grad x of local atoms (9 per atom, row-major): C_i^-1
   template <bool LESPH, bool RECON, bool MHD> void pair_loop();
+  // the per-atom inputs before the pair loop; the rates, signal speeds and step limits after it;
+  // after a failure, each pair term on its own to name the atom and the quantity that overflow
+  void check_inputs();
   void check_overflow();
+  void warn_decay_limits();
+  enum { RATE_FORCE, RATE_U, RATE_B, RATE_PSI };
+  enum { TERM_GRADIENT, TERM_PRESSURE, TERM_VISCOSITY, TERM_STRESS, TERM_INDUCTION, TERM_TENSILE, TERM_CLEANING,
+         TERM_RESISTIVITY };
+  void diagnose(tagint target, int target_q);
+  template <bool LESPH, bool RECON, bool MHD> void diagnose_pairs(tagint target, int target_q);
+  bool visc_quadratic = false;    // diagnosis: the viscosity found is dominated by beta mu^2
+  std::string describe_speed(int a) const;
   double visc_max = 0.0;    // largest viscous Pi_ij of the last pair loop (this rank)
-  tagint bad_u_atom = 0;
-  double bad_u_value = 0.0;
+  tagint bad_decay_atom = 0;    // first atom whose explicit decay rate overflows (this rank)
+  std::string bad_decay_text;
 };
 
 }    // namespace LAMMPS_NS
