@@ -11,6 +11,7 @@
 #include "gtest/gtest.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 using namespace HypDiff;
@@ -373,4 +374,23 @@ TEST(RKL2, StagesAndWeights)
   }
   // R(0) = 1 (to round-off): a field with L = 0 (a linear one) and sum m u are kept
   for (int s : {2, 7, 33}) EXPECT_NEAR(rkl2_amplification(0.0, s), 1.0, 1e-14);
+}
+
+// issue 23: a step far beyond the explicit limit needed more stages than an int holds; the int
+// cast of the root (2e16 at ratio 1e32) and the search after it never ended. Beyond the cap the
+// count is cap + 1 (the fix's sts_max error), with no int overflow anywhere.
+TEST(RKL2, StageCountBeyondTheCapDoesNotOverflow)
+{
+  EXPECT_EQ(rkl2_stages(1e32, 40), 41);
+  EXPECT_EQ(rkl2_stages(1e300, 40), 41);
+  EXPECT_EQ(rkl2_stages(std::numeric_limits<double>::infinity(), 40), 41);
+  EXPECT_EQ(rkl2_stages(std::nan(""), 40), 41);
+  EXPECT_EQ(rkl2_stages(1e32), (1 << 20) + 1);    // the default cap
+  // at the cap itself: the cap
+  EXPECT_EQ(rkl2_stages(rkl2_max_ratio(40), 40), 40);
+  EXPECT_EQ(rkl2_stages(rkl2_max_ratio(40) * (1 + 1e-12), 40), 41);
+  EXPECT_EQ(rkl2_stages(123.4, 40), rkl2_stages(123.4));
+  // the real count for the message, and the largest ratio in double (no int s * s)
+  EXPECT_DOUBLE_EQ(rkl2_stages_needed(1e32), std::ceil(0.5 * (-1.0 + std::sqrt(9.0 + 1.6e33))));
+  EXPECT_DOUBLE_EQ(rkl2_max_ratio(100000), (1e10 + 1e5 - 2.0) / 4.0);
 }

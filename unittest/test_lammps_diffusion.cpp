@@ -498,6 +498,11 @@ INSTANTIATE_TEST_SUITE_P(
                      {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rkl2 sts_max 2 align isotropic",
                       "run 0 post no", "timestep 1000", "run 1 post no"},
                      "more than sts_max"},
+        // issue 23: far beyond the explicit limit the stage count overflowed an int and the run hung
+        BadDiffusion{"sts_far_beyond_the_limit",
+                     {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rkl2 sts_max 40 align isotropic",
+                      "run 0 post no", "timestep 1e30", "run 1 post no"},
+                     "stages, more than sts_max 40"},
         BadDiffusion{"missing_kappa", {"fix d all hypdiff/diffusion tau 1 align isotropic"},
                      "kappa_par is required"},
         BadDiffusion{"tau_and_speed", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 speed 1"},

@@ -1151,10 +1151,11 @@ void FixHypDiffDiffusion::rkl2_step()
     sts_stages_last = 1;
     return;
   }
-  const int s = rkl2_stages(dt / dt_expl);
+  const int s = rkl2_stages(dt / dt_expl, sts_max);
   if (s > sts_max)
-    error->all(FLERR, "fix hypdiff/diffusion {} sts rkl2: the step {} needs {} stages, more than sts_max "
-               "{} (explicit limit {}; raise sts_max or lower the step)", id, dt, s, sts_max, dt_expl);
+    error->all(FLERR, "fix hypdiff/diffusion {} sts rkl2: the step {} needs {:.10g} stages, more than sts_max "
+               "{} (explicit limit {}; raise sts_max or lower the step)", id, dt, rkl2_stages_needed(dt / dt_expl),
+               sts_max, dt_expl);
   sts_stages_last = s;
   sts_y0.assign(u, u + nlocal);
   sts_l0.assign(dudt, dudt + nlocal);

@@ -313,16 +313,24 @@ inline double parabolic_dt_limit(double h, double kappa, double alpha, double vd
 // (sum m L = 0) are kept exactly.
 inline double rkl2_b(int j) { return j < 2 ? 1.0 / 3.0 : (j * j + j - 2.0) / (2.0 * j * (j + 1.0)); }
 
-// the smallest s >= 2 with (s^2 + s - 2)/4 >= ratio = dt/dt_expl
-inline int rkl2_stages(double ratio)
+inline double rkl2_max_ratio(int s) { return (static_cast<double>(s) * s + s - 2.0) / 4.0; }
+// The smallest s >= 2 with (s^2 + s - 2)/4 >= ratio = dt/dt_expl, or s_cap + 1 when more than
+// s_cap stages would be needed (or the ratio is not a number): the count is never formed as an
+// int beyond s_cap, so a step far beyond the explicit limit cannot overflow it (it did: an int
+// cast of 2e16, then an endless search). The real root, for messages: rkl2_stages_needed.
+inline double rkl2_stages_needed(double ratio)
 {
+  return ratio > 1.0 ? std::ceil(0.5 * (-1.0 + std::sqrt(9.0 + 16.0 * ratio))) : 2.0;
+}
+inline int rkl2_stages(double ratio, int s_cap = 1 << 20)
+{
+  if (std::isnan(ratio) || ratio > rkl2_max_ratio(s_cap)) return s_cap + 1;
   if (!(ratio > 1.0)) return 2;
-  // s^2 + s - (2 + 4 ratio) >= 0
-  int s = static_cast<int>(std::ceil(0.5 * (-1.0 + std::sqrt(9.0 + 16.0 * ratio))));
-  while ((s * s + s - 2.0) / 4.0 < ratio) ++s;
+  // s^2 + s - (2 + 4 ratio) >= 0; the root is <= s_cap here
+  int s = static_cast<int>(rkl2_stages_needed(ratio));
+  while (rkl2_max_ratio(s) < ratio) ++s;
   return std::max(s, 2);
 }
-inline double rkl2_max_ratio(int s) { return (s * s + s - 2.0) / 4.0; }
 
 struct RKL2Stage {
   double mu = 0.0, nu = 0.0, mut = 0.0, gamt = 0.0;
