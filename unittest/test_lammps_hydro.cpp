@@ -290,6 +290,54 @@ TEST(Hydro, HoldKeepsTheFieldOfAGroupWhileItMoves)
   EXPECT_GT(r.free_du, 1e-4);    // the others do heat and cool
 }
 
+// issue 23: hold finds its group by name at every init. Before, the fix kept the group's index:
+// after "group res delete" the next group defined took the slot and was held in its place, and
+// the atoms of res (defined again) were not.
+TEST(Hydro, HoldFindsItsGroupByNameAtEveryInit)
+{
+  auto scene = [](Lmp &l) {
+    read_glass(l);
+    l.cmds({"region slab block INF INF INF INF 4 6 units box", "region low block INF INF INF INF 0 2 units box",
+            "region high block INF INF INF INF 7 9 units box", "group res region slab", "neighbor 0.5 bin",
+            "fix fl all hypdiff/fluid integrate yes hold u res", "pair_style hypdiff/hydro neighbors 64 cutoff auto 1.6",
+            "pair_coeff * *", "variable u0 atom 1.0+(x>5)", "set group all d_u v_u0",
+            "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0", "run 0 post no"});
+  };
+  {
+    // deleted and not defined again: an error naming the hold and the group
+    Lmp l;
+    scene(l);
+    l.cmds({"group res delete", "group other region low"});
+    std::string msg = "(no error)";
+    try {
+      l.cmd("run 2 post no");
+    } catch (LAMMPS_NS::LAMMPSException &e) {
+      msg = e.what();
+    }
+    EXPECT_NE(msg.find("fix hypdiff/fluid fl hold u: group 'res' does not exist"), std::string::npos) << msg;
+  }
+  {
+    // defined again (another region) after a new group took its slot: the new res is held
+    Lmp l;
+    scene(l);
+    l.cmds({"group res delete", "group other region low", "group res region high",
+            "fix keep all store/state 0 d_u", "run 20 post no"});
+    auto *keep = l.lmp->modify->get_fix_by_id("keep");
+    int flag, cols;
+    const int iu = l.lmp->atom->find_custom("u", flag, cols);
+    const int res = l.lmp->group->bitmask[l.lmp->group->find("res")];
+    const int other = l.lmp->group->bitmask[l.lmp->group->find("other")];
+    double res_du = 0.0, other_du = 0.0;
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+      const double du = std::fabs(l.lmp->atom->dvector[iu][i] - keep->vector_atom[i]);
+      if (l.lmp->atom->mask[i] & res) res_du = std::max(res_du, du);
+      if (l.lmp->atom->mask[i] & other) other_du = std::max(other_du, du);
+    }
+    EXPECT_EQ(res_du, 0.0);
+    EXPECT_GT(other_du, 1e-4);
+  }
+}
+
 // the held u stays against the conduction of a diffusion channel too (the channel changes u
 // itself, outside the fluid's KDK: before session 8 it diffused the reservoir of mti case 5, by
 // 0.55 here), hyperbolic and parabolic with RKL2 stages; the free atoms still conduct

@@ -63,10 +63,9 @@ FixHypDiffFluid::FixHypDiffFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       iarg += 2;
     } else if (strcmp(arg[iarg], "hold") == 0) {
       if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid hold", error);
-      const int g = group->find(arg[iarg + 2]);
-      if (g < 0)
+      if (group->find(arg[iarg + 2]) < 0)
         error->all(FLERR, "fix hypdiff/fluid hold {}: group '{}' does not exist", arg[iarg + 1], arg[iarg + 2]);
-      holds.emplace_back(arg[iarg + 1], g);
+      holds.emplace_back(arg[iarg + 1], arg[iarg + 2]);
       iarg += 3;
     } else
       error->all(FLERR, "Unknown fix hypdiff/fluid keyword '{}' (allowed: static, integrate, dt, courant_force, hold)",
@@ -212,11 +211,20 @@ int FixHypDiffFluid::field_index(const std::string &name) const
   return -1;
 }
 
+// by the group's name, every time: a group deleted since (group delete) is an error, and one
+// defined again under the name is the one held (a stored group index would silently hold
+// whichever group took the deleted one's slot)
 int FixHypDiffFluid::held_groupbits(const std::string &name) const
 {
   int bits = 0;
-  for (const auto &hg : holds)
-    if (hg.first == name) bits |= group->bitmask[hg.second];
+  for (const auto &hg : holds) {
+    if (hg.first != name) continue;
+    const int g = group->find(hg.second);
+    if (g < 0)
+      error->all(FLERR, "fix hypdiff/fluid {} hold {}: group '{}' does not exist (deleted since the fix was "
+                 "defined? define it again or re-issue the fix)", id, hg.first, hg.second);
+    bits |= group->bitmask[g];
+  }
   return bits;
 }
 

@@ -76,8 +76,9 @@ class FixHypDiffFluid : public Fix {
   double *field_predicted(int k) const;
   double *field_last(int k) const;
   int field_ncomp(int k) const { return fields[k].ncomp; }
-  // the OR of the group bits that hold the field NAME (hold NAME group-ID), 0 if none: a physics
-  // style that changes the field itself (fix hypdiff/diffusion on u) leaves these atoms alone too
+  // the OR of the group bits that hold the field NAME (hold NAME group-ID), 0 if none, the groups
+  // found by name (error if one was deleted): a physics style that changes the field itself (fix
+  // hypdiff/diffusion on u) leaves these atoms alone too
   int held_groupbits(const std::string &name) const;
   // the adiabatic index of the gas (from the physics style that defines it), 0 if none
   double gas_gamma() const;
@@ -106,8 +107,8 @@ class FixHypDiffFluid : public Fix {
   };
   std::vector<EvolvedField> fields;
   // hold NAME group-ID: the field keeps its value on that group's atoms (they still move);
-  // names and group ids as given, resolved to per-field group bits at init
-  std::vector<std::pair<std::string, int>> holds;
+  // field and group names as given, resolved by name to per-field group bits at every init
+  std::vector<std::pair<std::string, std::string>> holds;
   std::vector<int> hold_bits;    // per field: OR of the groupbits that hold it
   std::vector<HypDiff::FluidPhysics *> physics;    // found at init: the pair and fixes
   std::vector<const double *> rates;               // per field, from the physics (nullptr: none)
