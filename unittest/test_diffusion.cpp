@@ -242,6 +242,41 @@ TEST(DiffusionTensor, HarmonicPairConductivity)
               0.0, 1e-15);
 }
 
+// issue 23: the harmonic conductance of conductivities near 1e160 overflowed (rho_i K_j D_i.g ~
+// 1e320) and the run stopped with a NaN where dtensor own ran. It is now finite and scales with
+// kappa; below the overflow it is the old expression to the bit.
+TEST(DiffusionTensor, HarmonicPairConductivityDoesNotOverflow)
+{
+  const Vec3 g(0.3, -1.1, 0.7), gj(-0.2, 0.5, 0.9);
+  const DiffusionTensor Dx = aligned_tensor(Vec3::UnitX(), 2.0, 0.1, 0.0, ZeroFieldRule::NONE);
+  const DiffusionTensor Dy = aligned_tensor(Vec3(1.0, 1.0, 0.0), 0.7, 0.3, 0.0, ZeroFieldRule::NONE);
+  for (double scale : {1e150, 1e160, 1e200, 1e300}) {
+    DiffusionTensor Sx = Dx, Sy = Dy;
+    Sx.kpar *= scale, Sx.kperp *= scale, Sy.kpar *= scale, Sy.kperp *= scale;
+    const Vec3 ref = pair_conductivity_apply(Dx, Dy, 0.8, 1.9, g, PairTensorRule::HARMONIC);
+    const Vec3 big = pair_conductivity_apply(Sx, Sy, 0.8, 1.9, g, PairTensorRule::HARMONIC);
+    ASSERT_TRUE(big.allFinite()) << scale;
+    EXPECT_NEAR((big / scale - ref).norm(), 0.0, 1e-14 * ref.norm()) << scale;
+    Vec3 a, b;
+    pair_conductivity_apply_both(Sx, Sy, 0.8, 1.9, g, gj, PairTensorRule::HARMONIC, a, b);
+    ASSERT_TRUE(a.allFinite() && b.allFinite()) << scale;
+    EXPECT_NEAR((a - big).norm(), 0.0, 1e-14 * big.norm()) << scale;
+    EXPECT_NEAR((b / scale - pair_conductivity_apply(Dy, Dx, 1.9, 0.8, gj, PairTensorRule::HARMONIC)).norm(), 0.0,
+                1e-14 * ref.norm())
+        << scale;
+    // as finite as dtensor own of the same tensors
+    EXPECT_TRUE(pair_conductivity_apply(Sx, Sy, 0.8, 1.9, g, PairTensorRule::OWN).allFinite());
+  }
+  // one side 1e160, the other 1: the smaller conductance (twice it at most), finite
+  DiffusionTensor huge = isotropic_tensor(1e160);
+  const Vec3 k = pair_conductivity_apply(isotropic_tensor(1.0), huge, 1.0, 1.0, g, PairTensorRule::HARMONIC);
+  EXPECT_NEAR(k.norm(), 2.0 * g.norm(), 1e-12);
+  // below the overflow: the expression of before, to the bit
+  const double Ki = 0.8 * 2.0, Kj = 1.9 * 0.7;
+  const Vec3 old = ((0.8 * Kj) * Dx.apply(g) + (1.9 * Ki) * Dy.apply(g)) * (1.0 / (Ki + Kj));
+  EXPECT_EQ(pair_conductivity_apply(Dx, Dy, 0.8, 1.9, g, PairTensorRule::HARMONIC), old);
+}
+
 // pair_density harmonic: antisymmetric, Eq. 6 where the densities agree, and a neighbour's weight
 // bounded by 2 m_j/rho_j whatever the density ratio
 TEST(PairTerms, HarmonicDensityDivergence)

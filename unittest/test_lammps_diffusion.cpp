@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -339,6 +340,67 @@ TEST(Parameters, VaryingKappaSetsTheStepLimit)
   const double e0 = a.eval("f_diff[2]");
   a.cmds({"timestep $(f_diff)", "run 30 post no"});
   EXPECT_LT(std::fabs(a.eval("f_diff[2]") - e0) / e0, 1e-13);
+}
+
+// issue 23: dtensor pair with conductivities near 1e160 stopped with a NaN (the harmonic mean's
+// products overflow) where dtensor own ran. The parabolic equation is scale-free: kappa x s over
+// a step dt/s is the same run, to round-off (s = 1e160), with either tensor rule.
+TEST(Parameters, HugeFiniteKappaIsTheScaledRun)
+{
+  for (const char *rule : {"pair", "own"}) {
+    struct Result {
+      std::vector<double> u0, u;
+      double limit;
+    };
+    auto run = [&](const std::string &scale, double dt) {
+      Lmp l;
+      l.cmd("variable kap atom " + scale + "*(1.0+0.5*sin(2*PI*x/10))");
+      diffusion_scene(l, "lesph", UINIT_SMOOTH, "1", "0.3", "0",
+                      std::string("kappa_par v_kap mode parabolic align field B dtensor ") + rule);
+      Result r;
+      r.limit = l.eval("f_diff");
+      r.u0 = field_u(l);
+      char ts[64];
+      std::snprintf(ts, sizeof ts, "timestep %.17g", dt > 0.0 ? dt : 0.5 * r.limit);
+      l.cmds({ts, "run 10 post no"});
+      r.u = field_u(l);
+      return r;
+    };
+    const Result ref = run("1.0", 0.0);
+    const Result big = run("1e160", 0.5 * ref.limit * 1e-160);
+    EXPECT_NEAR(big.limit, ref.limit * 1e-160, 1e-12 * ref.limit * 1e-160) << rule;
+    EXPECT_LT(max_abs_diff(big.u, ref.u), 1e-12) << rule;
+    EXPECT_GT(max_abs_diff(ref.u, ref.u0), 1e-2) << rule;    // and u did diffuse
+  }
+}
+
+// issue 23: doc/fix_hypdiff_diffusion.rst said dtensor own (and pair) "stay bounded" in the
+// wave regime with kappa over decades; own leaves the initial range there (tools/stability 4w:
+// 0.18 / 0.26 of it above / below, 0.40 / 0.37 across a kappa jump of 1e10 where the exact
+// amplitude stays 1), and pair grows without bound across such a jump on this glass. The doc
+// now gives those numbers; this pins own's: across kappa 1e-3 | 1e7 at x = 5 (tau 1e-3, the
+// wave regime on the fast side) u leaves [999.5, 1000.5] by 0.30 of the range in the first
+// 100 steps (measured), then relaxes back inside it: bounded, but not by the initial range.
+TEST(Parameters, DtensorOwnLeavesItsRangeAcrossAKappaJumpWaveThenRelaxes)
+{
+  Lmp l;
+  l.cmd("variable kap atom 1.0e-3+(1.0e7-1.0e-3)*(x>=5)");
+  diffusion_scene(l, "lesph", "1000.0+0.5*sin(2*PI*y/10)*sin(2*PI*z/10)", "1", "0", "0",
+                  "kappa_par v_kap tau 1e-3 align isotropic recon yes dtensor own dtreset yes");
+  l.cmds({"variable uu atom d_u", "compute umax all reduce max v_uu", "compute umin all reduce min v_uu"});
+  const auto excursion = [&] { return std::max(l.eval("c_umax") - 1000.5, 999.5 - l.eval("c_umin")); };
+  double early = 0.0;
+  for (int chunk = 0; chunk < 20; ++chunk) {
+    l.cmd("run 10 post no");
+    early = std::max(early, excursion());
+  }
+  l.cmd("run 600 post no");
+  const double late = excursion();
+  std::printf("dtensor own across a kappa jump 1e10, wave regime: excursion %.3e of the range in the first 200 "
+              "steps, %.3e at step 800\n", early, late);
+  EXPECT_GT(early, 0.1);    // it does leave the initial range
+  EXPECT_LT(early, 0.5);    // by a bounded amount
+  EXPECT_LT(late, 0.0);     // and is back inside it
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -81,6 +81,16 @@ inline double tensor_magnitude(const DiffusionTensor &D) { return std::max(D.kpa
 // meets a hot dilute one, the dense particle next to the jump claims a flux rho_dense kappa
 // grad u that its dilute neighbours cannot supply, and goes negative (tools/stability 7).
 // Across a pair with K_i = 0 (bzero none) HARMONIC gives 0: an insulator conducts nothing.
+// The products rho_i K_j D_i.g overflow for conductivities near 1e154 (1e160 stopped a run with
+// a NaN where OWN ran): where they do, the weights K_j/(K_i + K_j), K_i/(K_i + K_j) are formed
+// first (harmonic_weights), so that HARMONIC is finite wherever OWN is. Only the overflowing
+// pairs take that form: every other result is the same to the bit.
+HYPDIFF_PAIR_INLINE void harmonic_weights(double Ki, double Kj, double &wi, double &wj)
+{
+  const double m = std::max(Ki, Kj);
+  const double a = Ki / m, b = Kj / m, s = 1.0 / (a + b);
+  wi = b * s, wj = a * s;    // K_j/(K_i + K_j), K_i/(K_i + K_j)
+}
 HYPDIFF_PAIR_INLINE Vec3 pair_conductivity_apply(const DiffusionTensor &Di, const DiffusionTensor &Dj,
                                     double rhoi, double rhoj, const Vec3 &g, PairTensorRule rule)
 {
@@ -91,7 +101,11 @@ HYPDIFF_PAIR_INLINE Vec3 pair_conductivity_apply(const DiffusionTensor &Di, cons
       const double Ki = rhoi * tensor_magnitude(Di), Kj = rhoj * tensor_magnitude(Dj);
       const double Ksum = Ki + Kj;
       if (!(Ksum > 0.0)) return Vec3::Zero();
-      return Vec3(((rhoi * Kj) * Di.apply(g) + (rhoj * Ki) * Dj.apply(g)) * (1.0 / Ksum));
+      const Vec3 out = ((rhoi * Kj) * Di.apply(g) + (rhoj * Ki) * Dj.apply(g)) * (1.0 / Ksum);
+      if (std::isfinite(out.sum())) return out;
+      double wi, wj;
+      harmonic_weights(Ki, Kj, wi, wj);
+      return Vec3((rhoi * wi) * Di.apply(g) + (rhoj * wj) * Dj.apply(g));
     }
   }
 }
@@ -118,6 +132,13 @@ HYPDIFF_PAIR_INLINE void pair_conductivity_apply_both(const DiffusionTensor &Di,
   const double ci = rhoi * Kj, cj = rhoj * Ki, s = 1.0 / Ksum;
   Kgi = (ci * Di.apply(gi) + cj * Dj.apply(gi)) * s;
   Kgj = (cj * Dj.apply(gj) + ci * Di.apply(gj)) * s;
+  if (std::isfinite(Kgi.sum() + Kgj.sum())) return;
+  // the products overflow (conductivities near 1e154): the weights first
+  double wi, wj;
+  harmonic_weights(Ki, Kj, wi, wj);
+  const double ai = rhoi * wi, aj = rhoj * wj;
+  Kgi = ai * Di.apply(gi) + aj * Dj.apply(gi);
+  Kgj = aj * Dj.apply(gj) + ai * Di.apply(gj);
 }
 
 // Eqs 15-16, one semi-implicit kick of the flux over dt_kick (half a step in the KDK scheme):
