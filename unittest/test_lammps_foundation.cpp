@@ -229,6 +229,31 @@ TEST(Masses, PerAtomMassesScaleDensityButNotH)
   EXPECT_NEAR(b.stat(2), a.stat(2), 1e-12);
 }
 
+// issue 23: compute hypdiff/stats summed rho and rho^2: with masses of 1e306 (or rho^2 beyond
+// 1e308 from 1e200) it printed inf for the mean and 0 for the spread (inf - inf clamped at 0),
+// and with 1e-300 (rho^2 underflows) a zero spread, without a word. The mean and the relative
+// spread scale with the masses exactly (to round-off) over the whole range.
+TEST(Masses, StatsOfExtremeButFiniteMasses)
+{
+  auto stats = [](const std::string &mass) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({"mass 1 " + mass, "fix fl all hypdiff/fluid static yes",
+            "pair_style hypdiff kernel wendland/c4 neighbors 64", "pair_coeff * *", "compute st all hypdiff/stats",
+            "run 0 post no"});
+    return std::make_pair(l.stat(1), l.stat(2));
+  };
+  const auto ref = stats("1.0");
+  ASSERT_GT(ref.second, 1e-4);    // the glass has a spread to keep
+  for (double m : {1e306, 1e200, 1e-300, 1e-307}) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", m);
+    const auto s = stats(buf);
+    EXPECT_NEAR(s.first / m, ref.first, 1e-12 * ref.first) << m;
+    EXPECT_NEAR(s.second, ref.second, 1e-10 * ref.second) << m;
+  }
+}
+
 // density number: rho_i = m_i n_i, so the volume m/rho = 1/n depends on the positions only
 TEST(Masses, NumberDensityKeepsVolumesAcrossAMassJump)
 {

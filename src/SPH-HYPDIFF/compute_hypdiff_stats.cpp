@@ -48,21 +48,22 @@ void ComputeHypDiffStats::compute_vector()
   const double *rho = pair->fluid->rho();
   const double *h = pair->fluid->h();
   const int *mask = atom->mask;
-  // sums: n, rho, rho^2, nngb, nngb^2, fallbacks, bisections
-  double sum[7] = {0, 0, 0, 0, 0, 0, 0};
+  // sums: n, rho/rho_max, nngb, nngb^2, fallbacks, bisections; rho is summed scaled by the
+  // group's largest rho and its spread taken about the mean in a second pass: the sums of rho
+  // and rho^2 overflow (masses of 1e306, or 1e200 for rho^2) or underflow (1e-300), which made
+  // an inf mean and a zero spread
+  double sum[6] = {0, 0, 0, 0, 0, 0};
   // maxima (minima stored negated): -min nngb, max nngb, -min h, max h, -min count, max count,
-  // max cond, max iterations
-  double mx[8];
+  // max cond, max iterations, max rho
+  double mx[9];
   for (double &v : mx) v = -INFINITY;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     sum[0] += 1.0;
-    sum[1] += rho[i];
-    sum[2] += rho[i] * rho[i];
-    sum[3] += pair->nngb[i];
-    sum[4] += pair->nngb[i] * pair->nngb[i];
-    sum[5] += pair->fallback[i];
-    sum[6] += pair->hiter[i] < 0 ? 1.0 : 0.0;
+    sum[2] += pair->nngb[i];
+    sum[3] += pair->nngb[i] * pair->nngb[i];
+    sum[4] += pair->fallback[i];
+    sum[5] += pair->hiter[i] < 0 ? 1.0 : 0.0;
     mx[0] = std::fmax(mx[0], -pair->nngb[i]);
     mx[1] = std::fmax(mx[1], pair->nngb[i]);
     mx[2] = std::fmax(mx[2], -h[i]);
@@ -71,28 +72,40 @@ void ComputeHypDiffStats::compute_vector()
     mx[5] = std::fmax(mx[5], double(pair->ncount[i]));
     mx[6] = std::fmax(mx[6], pair->cond[i]);
     mx[7] = std::fmax(mx[7], double(std::abs(pair->hiter[i])));
+    mx[8] = std::fmax(mx[8], rho[i]);
   }
-  double gsum[7], gmx[8];
-  MPI_Allreduce(sum, gsum, 7, MPI_DOUBLE, MPI_SUM, world);
-  MPI_Allreduce(mx, gmx, 8, MPI_DOUBLE, MPI_MAX, world);
+  double gsum[6], gmx[9];
+  MPI_Allreduce(mx, gmx, 9, MPI_DOUBLE, MPI_MAX, world);
+  const double rmax = gmx[8] > 0.0 ? gmx[8] : 1.0;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (mask[i] & groupbit) sum[1] += rho[i] / rmax;
+  MPI_Allreduce(sum, gsum, 6, MPI_DOUBLE, MPI_SUM, world);
   const double n = gsum[0];
   if (n == 0.0) {
     for (int k = 0; k < NVALUES; ++k) vector[k] = 0.0;
     return;
   }
-  const double mrho = gsum[1] / n, mngb = gsum[3] / n;
-  vector[0] = mrho;
-  vector[1] = std::sqrt(std::fmax(gsum[2] / n - mrho * mrho, 0.0)) / mrho;
+  const double mrho_s = gsum[1] / n;
+  double var = 0.0, gvar;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (mask[i] & groupbit) {
+      const double d = rho[i] / rmax - mrho_s;
+      var += d * d;
+    }
+  MPI_Allreduce(&var, &gvar, 1, MPI_DOUBLE, MPI_SUM, world);
+  const double mngb = gsum[2] / n;
+  vector[0] = mrho_s * rmax;
+  vector[1] = std::sqrt(gvar / n) / mrho_s;
   vector[2] = -gmx[0];
   vector[3] = gmx[1];
   vector[4] = mngb;
-  vector[5] = std::sqrt(std::fmax(gsum[4] / n - mngb * mngb, 0.0));
+  vector[5] = std::sqrt(std::fmax(gsum[3] / n - mngb * mngb, 0.0));
   vector[6] = -gmx[2];
   vector[7] = gmx[3];
   vector[8] = -gmx[4];
   vector[9] = gmx[5];
-  vector[10] = gsum[5];
+  vector[10] = gsum[4];
   vector[11] = gmx[6];
   vector[12] = gmx[7];
-  vector[13] = gsum[6];
+  vector[13] = gsum[5];
 }
