@@ -474,3 +474,67 @@ INSTANTIATE_TEST_SUITE_P(
                   "set group all d_u 1", "set atom 77 d_u 0", "run 0"},
                  "atom 77 needs u > 0"}),
     [](const auto &info) { return std::string(info.param.name); });
+
+// ---------------------------------------------------------------------------------------------
+// issue 23: a bad or absurd value on one atom is named on that atom (hydro without MHD). Before,
+// each named its neighbour 234 or 663: "the artificial viscosity overflows: av_alpha = 1 or
+// av_beta = 2 is too large" for a velocity of 1e150, "non-finite force or du/dt (u or B too
+// large?)" for u = 1e300, a mass of 1e300 or (density number) of 1e-300.
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+std::vector<std::string> shear_gas(const std::string &pair_extra)
+{
+  return {"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
+          "fix m all property/atom rmass ghost yes", "read_data " + GLASS, "set group all mass 1.0",
+          "neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "fix fl all hypdiff/fluid integrate yes",
+          "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 gradient lesph recon yes cutoff auto 1.6 " +
+              pair_extra,
+          "pair_coeff * *", "variable u0 atom 1.0+0.5*sin(2*PI*x/lx)*cos(2*PI*y/ly)", "set group all d_u v_u0",
+          "variable vx0 atom 0.3*sin(2*PI*y/ly)", "velocity all set v_vx0 0 0"};
+}
+}    // namespace
+
+struct HydroBadValue {
+  const char *name, *pair_extra;
+  std::vector<std::string> cmds;
+  std::vector<std::string> expect;
+};
+class HydroBadValues : public ::testing::TestWithParam<HydroBadValue> {};
+TEST_P(HydroBadValues, AreNamedOnTheirAtom)
+{
+  const auto &c = GetParam();
+  const std::string msg = error_of(shear_gas(c.pair_extra), c.cmds);
+  for (const auto &e : c.expect) EXPECT_NE(msg.find(e), std::string::npos) << c.name << ": '" << e << "' in " << msg;
+}
+INSTANTIATE_TEST_SUITE_P(
+    Hydro, HydroBadValues,
+    ::testing::Values(
+        HydroBadValue{"huge_velocity", "", {"set atom 17 vx 1e150", "run 5 post no"},
+                      {"atom 17 has a velocity v = (1e+150, 0, 0) for which the artificial viscosity with atom"}},
+        HydroBadValue{"huge_u", "", {"set atom 17 d_u 1e300", "run 5 post no"},
+                      {"atom 17 has u = 1e+300", "the pressure force"}},
+        HydroBadValue{"huge_mass", "", {"set atom 17 mass 1e300", "run 5 post no"}, {"atom 17 has a mass m = 1e+300"}},
+        HydroBadValue{"tiny_mass_number_density", "density number", {"set atom 17 mass 1e-300", "run 5 post no"},
+                      {"atom 17 has a density d_rho = ", "(mass 1e-300) for which the artificial viscosity"}},
+        HydroBadValue{"huge_av_beta_is_still_the_keyword", "av_beta 1e300",
+                      {"velocity all create 1.0 4928", "run 5 post no"},
+                      {"the artificial viscosity overflows: av_alpha = 1 or av_beta = 1e+300 is too large"}}),
+    [](const auto &info) { return std::string(info.param.name); });
+
+TEST(Hydro, NonFiniteVelocityIsNamedOnItsAtom)
+{
+  Lmp l;
+  l.cmds(shear_gas(""));
+  l.cmd("run 0 post no");
+  const int i = l.lmp->atom->map(17);
+  ASSERT_GE(i, 0);
+  l.lmp->atom->v[i][2] = std::nan("");
+  std::string msg = "(no error)";
+  try {
+    l.cmd("run 1 post no");
+  } catch (LAMMPS_NS::LAMMPSException &e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("pair_style hypdiff/hydro: atom 17 has a non-finite velocity v = ("), std::string::npos) << msg;
+}
