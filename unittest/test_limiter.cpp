@@ -139,20 +139,3 @@ TEST(ClampJump, Cases)
   for (double d : {-2.0, -0.5, 0.3, 1.0})
     for (double ds : {-3.0, -0.1, 0.0, 0.2, 1.5}) EXPECT_EQ(clamp_jump(-d, -ds), -clamp_jump(d, ds));
 }
-
-TEST(ClosenessSwitch, SpheralForm)
-{
-  EXPECT_EQ(closeness_switch(1.0, 0.5, 0.1), 1.0);
-  EXPECT_EQ(closeness_switch(0.5, 0.5, 0.1), 1.0);
-  EXPECT_DOUBLE_EQ(closeness_switch(0.4, 0.5, 0.1), std::exp(-1.0));
-  EXPECT_DOUBLE_EQ(closeness_switch(0.3, 0.5, 0.1), std::exp(-4.0));
-  // geometric form: n_perh = 2 gives eta_crit = 0.5, eta_fold = 0.1; eta from the larger h
-  EXPECT_DOUBLE_EQ(closeness_switch(0.4, 1.0, 0.8, 2.0), std::exp(-1.0));
-  EXPECT_DOUBLE_EQ(closeness_switch(0.4, 0.8, 1.0, 2.0), std::exp(-1.0));
-  EXPECT_EQ(closeness_switch(0.6, 1.0, 1.0, 2.0), 1.0);
-  for (double eta = 0.0; eta < 0.6; eta += 0.01) {
-    const double f = closeness_switch(eta, 0.5, 0.1);
-    EXPECT_GT(f, 0.0);
-    EXPECT_LE(f, 1.0);
-  }
-}

@@ -62,25 +62,9 @@ HYPDIFF_PAIR_INLINE Vec3 reconstructed_velocity_difference(const Vec3 &vi, const
 }
 
 // ---- the pair terms ----
-struct HydroPairResult {
-  Vec3 dv;          // contribution to dv_i/dt
-  double du = 0.0;  // contribution to du_i/dt
-  double visc = 0.0;  // Pi_ij (for diagnostics)
-};
-inline HydroPairResult hydro_pair(double mj, double rhoi, double rhoj, double Pi, double Pj,
-                                  const Vec3 &vij, const Vec3 &gbar, double Pi_visc)
-{
-  HydroPairResult out;
-  const double inv = 1.0 / (rhoi * rhoj);
-  out.dv = -mj * ((Pi + Pj) * inv + Pi_visc) * gbar;
-  out.du = mj * (Pi * inv + 0.5 * Pi_visc) * vij.dot(gbar);
-  out.visc = Pi_visc;
-  return out;
-}
-
 // Both sides of one pair at once, for a half neighbour list: the force on i, m_i dv_i/dt (the
-// force on j is its exact negative), and du/dt of each side. Identical to hydro_pair(i, j) and
-// hydro_pair(j, i) (with r_ji = -r_ij, v_ji = -v_ij, gbar_ji = -gbar_ij) up to round-off.
+// force on j is its exact negative), and du/dt of each side: the equations above for (i, j) and
+// for (j, i) with r_ji = -r_ij, v_ji = -v_ij, gbar_ji = -gbar_ij.
 struct HydroPairBoth {
   Vec3 f_i;
   double du_i = 0.0, du_j = 0.0;

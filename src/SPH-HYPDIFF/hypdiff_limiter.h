@@ -62,27 +62,6 @@ HYPDIFF_PAIR_INLINE double clamp_jump(double delta, double delta_star)
   return std::fabs(delta_star) > std::fabs(delta) ? delta : delta_star;
 }
 
-// Optional CRKSPH closeness switch (Spheral; not in the target paper): phi is multiplied by
-//   exp(-((eta - eta_crit)/eta_fold)^2)  if eta < eta_crit,  else 1,
-// with eta = min(|r_ij|/h_i, |r_ij|/h_j). It switches reconstruction off for pairs much closer
-// than the mean spacing, where the midpoint extrapolation is noise-dominated.
-inline double closeness_switch(double eta, double eta_crit, double eta_fold)
-{
-  if (!(eta < eta_crit)) return 1.0;
-  const double q = (eta - eta_crit) / eta_fold;
-  return std::exp(-q * q);
-}
-
-// The same from the pair geometry with Spheral's defaults eta_crit = etaCritFrac/n_perh and
-// eta_fold = etaFoldFrac/n_perh (etaCritFrac = 1, etaFoldFrac = 0.2); n_perh is the number of
-// particles per smoothing length, and r, h_i, h_j and n_perh must all use the same h convention.
-inline double closeness_switch(double r, double h_i, double h_j, double n_perh,
-                               double eta_crit_frac = 1.0, double eta_fold_frac = 0.2)
-{
-  const double eta = std::min(r / h_i, r / h_j);
-  return closeness_switch(eta, eta_crit_frac / n_perh, eta_fold_frac / n_perh);
-}
-
 }    // namespace HypDiff
 
 #endif
