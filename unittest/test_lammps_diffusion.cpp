@@ -493,13 +493,38 @@ TEST(StepControl, ValuesBeforeTheFirstRunAreZeroNotACrash)
 
 TEST(Parameters, SpeedWithZeroKappaMeansNoDiffusionThere)
 {
+  // kappa = 1 for x < 3, 0 elsewhere, speed 1 (tau = kappa/v^2: 0 where kappa = 0), u with a
+  // jump in y everywhere. A kappa = 0 atom gets no flux of its own (the harmonic conductance and
+  // the Eq. 12 speed are 0 there) and changes only through a pair with a conducting neighbour:
+  // the atoms farther than the largest support from every kappa > 0 atom keep u to the bit,
+  // while the conducting half diffuses. (Before issue 23 the test checked only that u changed
+  // somewhere: it would have passed had the kappa = 0 atoms diffused.)
   Lmp l;
-  l.cmd("variable kap atom 1.0*(x<5)");
+  l.cmd("variable kap atom 1.0*(x<3)");
   diffusion_scene(l, "lesph", "1.0+(y>5)", "1", "0", "0", "kappa_par v_kap speed 1.0 align isotropic");
   const std::vector<double> u0 = field_u(l);
   l.cmds({"timestep $(f_diff)", "run 10 post no"});
   const std::vector<double> u1 = field_u(l);
-  EXPECT_GT(max_abs_diff(u1, u0), 1e-2);
+  auto *atom = l.lmp->atom;
+  int flag, cols;
+  const double *h = atom->dvector[atom->find_custom("h", flag, cols)];
+  double hmax = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i) hmax = std::max(hmax, h[i]);
+  const double H = 2.0 * hmax;    // the largest support; pairs reach max(H_i, H_j)
+  int far = 0;
+  double far_du = 0.0, hot_du = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const double x = atom->x[i][0], du = std::fabs(u1[atom->tag[i] - 1] - u0[atom->tag[i] - 1]);
+    if (x < 3.0) hot_du = std::max(hot_du, du);
+    else if (x > 3.0 + H && x < 10.0 - H) {    // periodic: the conducting slab is also at x < 0
+      ++far;
+      far_du = std::max(far_du, du);
+    }
+  }
+  std::printf("kappa = 0 beyond one support (%d atoms): max |du| = %g; conducting slab: %g\n", far, far_du, hot_du);
+  EXPECT_GT(far, 50);
+  EXPECT_EQ(far_du, 0.0);
+  EXPECT_GT(hot_du, 1e-2);
 }
 
 // ---------------------------------------------------------------------------------------------

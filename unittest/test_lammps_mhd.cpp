@@ -3,6 +3,7 @@
 // includes the magnetic energy, a uniform field in a gas at rest stays put, the evolved B drives
 // fix hypdiff/diffusion align field B, the fields are declared only where asked, bad inputs.
 #include "atom.h"
+#include "fix.h"
 #include "lmp_fixture.h"
 #include "modify.h"
 
@@ -93,13 +94,31 @@ INSTANTIATE_TEST_SUITE_P(MHD, MHDConservation,
 
 TEST(MHD, BorveCorrectionBreaksMomentumOnlyWithFieldDivergence)
 {
-  // the correction is -f(beta) B_i (div B)_i: with tensile yes momentum is no longer exact, but
-  // the run is stable and the energy still conserved to the time error (it does little work)
-  Lmp l;
-  mhd_scene(l, "gradient lesph recon yes");
-  const double e0 = l.eval("c_p[4]");
-  l.cmd("run 40 post no");
-  EXPECT_LT(std::fabs(l.eval("c_p[4]") - e0) / e0, 5e-3);
+  // the correction is -f(beta) B_i (div B)_i (symmetric form): with tensile yes momentum is no
+  // longer exact, and its change follows the field's divergence: with the scene's divergence-free
+  // field (div B only the discretisation's) it stays small against a field with a divergence
+  // (B_x = 0.7 + 0.2 sin(2 pi x/10)); with tensile no the same divergent field keeps momentum to
+  // round-off. (Before issue 23 the test checked only the energy.) The run stays stable and
+  // conserves energy to the time error.
+  auto drift = [](const std::string &tensile, bool divergent, double *energy = nullptr) {
+    Lmp l;
+    mhd_scene(l, "gradient lesph recon yes tensile " + tensile);
+    if (divergent) l.cmds({"variable bx2 atom 0.7+0.2*sin(2*PI*x/10)", "set group all d2_B[1] v_bx2", "run 0 post no"});
+    const double p0[3] = {l.eval("c_p[1]"), l.eval("c_p[2]"), l.eval("c_p[3]")}, e0 = l.eval("c_p[4]");
+    l.cmd("run 20 post no");
+    double dp = 0.0;
+    for (int d = 0; d < 3; ++d) dp = std::max(dp, std::fabs(l.eval("c_p[" + std::to_string(d + 1) + "]") - p0[d]));
+    if (energy) *energy = std::fabs(l.eval("c_p[4]") - e0) / e0;
+    return dp;
+  };
+  double e_free = 1.0;
+  const double free = drift("yes", false, &e_free), div = drift("yes", true), off = drift("no", true);
+  std::printf("Borve momentum drift over 20 steps: div-free field %.3e, divergent field %.3e, tensile no %.3e\n",
+              free, div, off);
+  EXPECT_LT(off, 1e-12);
+  EXPECT_GT(div, 1e-3);
+  EXPECT_LT(free, 0.1 * div);
+  EXPECT_LT(e_free, 5e-3);
 }
 
 TEST(MHD, ThermoEnergyIncludesMagneticEnergy)
@@ -211,26 +230,79 @@ TEST(MHD, FieldReadFromADataFile)
   std::remove(file.c_str());
 }
 
+// fix hypdiff/diffusion align field B reads the d2_B that the MHD evolves, with no extra input.
+// Three channels step by step (run 1 at a time): A aligned with d2_B itself, C with a copy d2_Bc
+// refreshed from d2_B before every step, D with a copy frozen at the initial field. If the
+// channel follows the evolved field, A is C up to the field's change within one step, and both
+// differ from D by what the field's turning does to the conduction. (The test asserted only that
+// time advanced before issue 23.)
 TEST(MHD, DiffusionAlignsWithTheEvolvedField)
 {
-  // fix hypdiff/diffusion align field B reads the d2_B that the MHD evolves, with no extra input
-  Lmp l;
-  mhd_scene(l, "gradient lesph recon yes");
-  l.cmds({"fix cond all hypdiff/diffusion kappa_par 0.05 kappa_perp 0 tau 0.1 align field B",
-          "run 10 post no"});
-  EXPECT_GT(l.eval("time"), 0.0);
+  const int steps = 20;
+  struct Run {
+    std::vector<double> u;
+    double dB = 0.0;    // largest change of d2_B over the run
+  };
+  auto run = [&](const std::string &field, bool refresh) {
+    Lmp l;
+    mhd_scene(l, "gradient lesph recon yes");
+    l.cmds({"fix Bcopy all property/atom d2_Bc 3 ghost yes", "variable b1 atom d2_B[1]", "variable b2 atom d2_B[2]",
+            "variable b3 atom d2_B[3]", "set group all d2_Bc[1] v_b1", "set group all d2_Bc[2] v_b2",
+            "set group all d2_Bc[3] v_b3", "fix keep all store/state 0 d2_B[1] d2_B[2] d2_B[3]",
+            "fix cond all hypdiff/diffusion kappa_par 0.05 kappa_perp 0 tau 0.1 align field " + field});
+    for (int n = 0; n < steps; ++n) {
+      if (refresh) l.cmds({"set group all d2_Bc[1] v_b1", "set group all d2_Bc[2] v_b2", "set group all d2_Bc[3] v_b3"});
+      l.cmd("run 1 post no");
+    }
+    Run r;
+    auto *atom = l.lmp->atom;
+    int flag, cols;
+    const int iu = atom->find_custom("u", flag, cols), ib = atom->find_custom("B", flag, cols);
+    auto *keep = l.lmp->modify->get_fix_by_id("keep");
+    r.u.assign(atom->natoms, 0.0);
+    for (int i = 0; i < atom->nlocal; ++i) {
+      r.u[atom->tag[i] - 1] = atom->dvector[iu][i];
+      for (int d = 0; d < 3; ++d) r.dB = std::max(r.dB, std::fabs(atom->darray[ib][i][d] - keep->array_atom[i][d]));
+    }
+    return r;
+  };
+  const Run a = run("B", false), c = run("Bc", true), d = run("Bc", false);
+  double ac = 0.0, ad = 0.0;
+  for (size_t k = 0; k < a.u.size(); ++k) {
+    ac = std::max(ac, std::fabs(a.u[k] - c.u[k]));
+    ad = std::max(ad, std::fabs(a.u[k] - d.u[k]));
+  }
+  std::printf("align field B: the field changed by %.3e; u against the refreshed copy %.3e, against the frozen "
+              "copy %.3e\n", a.dB, ac, ad);
+  EXPECT_GT(a.dB, 0.05);        // the field does evolve
+  EXPECT_GT(ad, 1e-5);          // and its turning matters to the conduction
+  EXPECT_LT(ac, 0.05 * ad);     // which follows the evolved field
 }
 
 TEST(MHD, DivergenceDiagnostic)
 {
-  // compute hypdiff/atom divb = h |div B| / |B| (difference form): small for a smooth field
+  // compute hypdiff/atom divb = h |div B| / |B| (difference form): per atom exactly that of
+  // divb_raw; small for the scene's divergence-free field, and for a field with a divergence the
+  // analytic h |div B|/|B| on average (before issue 23 the test asserted mean >= 0, always true)
   Lmp l;
   mhd_scene(l, "gradient lesph");
-  l.cmds({"compute dv all hypdiff/atom divb", "compute dvmean all reduce ave c_dv", "run 0 post no"});
-  const double m = l.eval("c_dvmean");
-  std::printf("initial mean h|div B|/|B| = %.3e\n", m);
-  EXPECT_GE(m, 0.0);
-  EXPECT_LT(m, 0.05);
+  l.cmds({"compute dv all hypdiff/atom divb", "compute raw all hypdiff/atom divb_raw",
+          "variable bn atom sqrt(d2_B[1]^2+d2_B[2]^2+d2_B[3]^2)",
+          "variable chk atom abs(c_dv-d_h*abs(c_raw)/v_bn)", "compute chk all reduce max v_chk",
+          "compute dvmean all reduce ave c_dv", "thermo_style custom step c_dvmean c_chk", "run 0 post no"});
+  const double m_free = l.eval("c_dvmean");
+  EXPECT_LT(l.eval("c_chk"), 1e-14);
+  EXPECT_LT(m_free, 0.05);
+  // B_x = 0.7 + 0.2 sin(2 pi x/10): div B = 0.04 pi cos(2 pi x/10)
+  l.cmds({"variable bx2 atom 0.7+0.2*sin(2*PI*x/10)", "set group all d2_B[1] v_bx2",
+          "variable exact atom d_h*abs(0.04*PI*cos(2*PI*x/10))/v_bn", "compute exact all reduce ave v_exact",
+          "thermo_style custom step c_dvmean c_chk c_exact", "run 0 post no"});
+  const double m_div = l.eval("c_dvmean"), m_exact = l.eval("c_exact");
+  std::printf("mean h|div B|/|B|: divergence-free field %.3e; with a divergence %.3e (analytic %.3e)\n", m_free,
+              m_div, m_exact);
+  EXPECT_LT(l.eval("c_chk"), 1e-14);
+  EXPECT_NEAR(m_div, m_exact, 0.1 * m_exact);
+  EXPECT_LT(m_free, 0.02 * m_div);
 }
 
 TEST(MHD, NonFiniteFieldIsReportedOnItsAtom)

@@ -128,8 +128,13 @@ TEST(Robustness, FluidDefinedAgainAfterUnfixRuns)
   Lmp l;
   l.cmds(concat(GLASS_SETUP, hydro_commands(HYDRO)));
   l.cmds({"run 2 post no", "unfix fl_KDK", "unfix fl", "fix fl all hypdiff/fluid integrate yes",
-          "set group all d_u 1.0", "run 2 post no"});
-  EXPECT_GT(l.eval("time"), 0.0);
+          "set group all d_u 1.0"});
+  // the new fluid runs: its run advances time (the old test asserted time > 0, already true after
+  // the first run) and integrates u (uniform u = 1 heats and cools in the shear flow)
+  const double t1 = l.eval("time");
+  l.cmds({"variable du atom abs(d_u-1.0)", "compute du all reduce max v_du", "run 2 post no"});
+  EXPECT_GT(l.eval("time"), t1);
+  EXPECT_GT(l.eval("c_du"), 1e-8);
 }
 
 TEST(Robustness, DeletedUnrelatedPropertyKeepsTheOtherIndices)
@@ -257,7 +262,29 @@ TEST(Robustness, DiffusionFindsTheEngineInAHybridStyle)
   l.cmds(GLASS_SETUP);
   l.cmds(hydro_commands(overlay_soft("0.1")));
   l.cmds({"fix d all hypdiff/diffusion kappa_par 0.05 tau 0.5 align isotropic", "run 5 post no"});
-  EXPECT_GT(l.eval("f_d[8]"), 0.0);    // steps done by the channel
+  EXPECT_EQ(l.eval("f_d[8]"), 5.0);    // steps done by the channel
+  // it diffuses with the engine's geometry: with a zero soft pair the hybrid run is the plain
+  // hydro's with the same channel (the old test asserted steps > 0 only)
+  auto u_after = [](const std::vector<std::string> &pair, bool channel) {
+    Lmp m;
+    m.cmds(GLASS_SETUP);
+    m.cmds(hydro_commands(pair));
+    if (channel) m.cmd("fix d all hypdiff/diffusion kappa_par 0.05 tau 0.5 align isotropic");
+    m.cmd("run 5 post no");
+    std::vector<double> u(m.lmp->atom->natoms);
+    int flag, cols;
+    const int iu = m.lmp->atom->find_custom("u", flag, cols);
+    for (int i = 0; i < m.lmp->atom->nlocal; ++i) u[m.lmp->atom->tag[i] - 1] = m.lmp->atom->dvector[iu][i];
+    return u;
+  };
+  const auto hyb = u_after(overlay_soft("0.0"), true), plain = u_after(HYDRO, true), none = u_after(HYDRO, false);
+  double same = 0.0, effect = 0.0;
+  for (size_t k = 0; k < hyb.size(); ++k) {
+    same = std::max(same, std::fabs(hyb[k] - plain[k]));
+    effect = std::max(effect, std::fabs(plain[k] - none[k]));
+  }
+  EXPECT_LT(same, 1e-12);
+  EXPECT_GT(effect, 1e-4);
 }
 
 /* ---------------------------------------------------------------------- 3. unit styles */
