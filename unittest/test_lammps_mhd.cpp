@@ -368,7 +368,7 @@ TEST(MHD, BadInputs)
 // ---------------------------------------------------------------------------------------------
 
 // The cleaning damping sigma c_h/h: with clean_sigma 10 the pair Courant step (0.15) made
-// sigma c_h dt/h ~ 2 and the run's energy grew to 1e22 in 200 steps while dt collapsed. The
+// sigma c_h dt/h ~ 2 and the run's energy grew to 1e29 in 60 steps while dt collapsed. The
 // limit is dt <= min(2 courant, 0.8)/(sigma c_h/h + max(div v, 0)/2) (hypdiff_mhd.h).
 TEST(MHDStepLimit, CleaningDampingIsInTheStepLimit)
 {
