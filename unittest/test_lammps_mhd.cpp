@@ -368,7 +368,8 @@ TEST(MHD, BadInputs)
 // ---------------------------------------------------------------------------------------------
 
 // The cleaning damping sigma c_h/h: with clean_sigma 10 the pair Courant step (0.15) made
-// sigma c_h dt/h ~ 2 and the run's energy grew to 1e29 in 60 steps while dt collapsed. The
+// sigma c_h dt/h ~ 2 and the energy of the unittest/inputs/mhd.in scene grew to 1e29 in 60 steps
+// while dt collapsed (this scene: dt 0.15 against the bound 0.08, checked below). The
 // limit is dt <= min(2 courant, 0.8)/(sigma c_h/h + max(div v, 0)/2) (hypdiff_mhd.h).
 TEST(MHDStepLimit, CleaningDampingIsInTheStepLimit)
 {
@@ -389,7 +390,7 @@ TEST(MHDStepLimit, CleaningDampingIsInTheStepLimit)
 
 // The artificial resistivity: lambda_i = sum_j V_j alpha_B v_sig,B |rhat.k_ij| is the diagonal of
 // the resistive operator on B; with resist_alpha 10 (fast speed) the Courant step made
-// lambda dt ~ 6 and the energy grew to 1e149 in 70 steps. The limit min(2 courant, 0.8)/lambda
+// lambda dt ~ 6 and the energy of the unittest/inputs/mhd.in scene grew to 1e149 in 70 steps. The limit min(2 courant, 0.8)/lambda
 // scales as 1/alpha_B where it binds, and the run conserves energy.
 TEST(MHDStepLimit, ResistivityIsInTheStepLimit)
 {
