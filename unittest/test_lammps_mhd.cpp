@@ -390,8 +390,9 @@ TEST(MHDStepLimit, CleaningDampingIsInTheStepLimit)
 
 // The artificial resistivity: lambda_i = sum_j V_j alpha_B v_sig,B |rhat.k_ij| is the diagonal of
 // the resistive operator on B; with resist_alpha 10 (fast speed) the Courant step made
-// lambda dt ~ 6 and the energy of the unittest/inputs/mhd.in scene grew to 1e149 in 70 steps. The limit min(2 courant, 0.8)/lambda
-// scales as 1/alpha_B where it binds, and the run conserves energy.
+// lambda dt ~ 6 and the energy of the unittest/inputs/mhd.in scene grew to 1e149 in 70 steps.
+// The limit min(2 courant, 0.8)/lambda scales as 1/alpha_B where it binds, and the run conserves
+// energy.
 TEST(MHDStepLimit, ResistivityIsInTheStepLimit)
 {
   auto dt_at_setup = [](const std::string &alpha) {
