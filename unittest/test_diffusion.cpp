@@ -11,6 +11,7 @@
 #include "gtest/gtest.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 using namespace HypDiff;
@@ -241,6 +242,41 @@ TEST(DiffusionTensor, HarmonicPairConductivity)
               0.0, 1e-15);
 }
 
+// issue 23: the harmonic conductance of conductivities near 1e160 overflowed (rho_i K_j D_i.g ~
+// 1e320) and the run stopped with a NaN where dtensor own ran. It is now finite and scales with
+// kappa; below the overflow it is the old expression to the bit.
+TEST(DiffusionTensor, HarmonicPairConductivityDoesNotOverflow)
+{
+  const Vec3 g(0.3, -1.1, 0.7), gj(-0.2, 0.5, 0.9);
+  const DiffusionTensor Dx = aligned_tensor(Vec3::UnitX(), 2.0, 0.1, 0.0, ZeroFieldRule::NONE);
+  const DiffusionTensor Dy = aligned_tensor(Vec3(1.0, 1.0, 0.0), 0.7, 0.3, 0.0, ZeroFieldRule::NONE);
+  for (double scale : {1e150, 1e160, 1e200, 1e300}) {
+    DiffusionTensor Sx = Dx, Sy = Dy;
+    Sx.kpar *= scale, Sx.kperp *= scale, Sy.kpar *= scale, Sy.kperp *= scale;
+    const Vec3 ref = pair_conductivity_apply(Dx, Dy, 0.8, 1.9, g, PairTensorRule::HARMONIC);
+    const Vec3 big = pair_conductivity_apply(Sx, Sy, 0.8, 1.9, g, PairTensorRule::HARMONIC);
+    ASSERT_TRUE(big.allFinite()) << scale;
+    EXPECT_NEAR((big / scale - ref).norm(), 0.0, 1e-14 * ref.norm()) << scale;
+    Vec3 a, b;
+    pair_conductivity_apply_both(Sx, Sy, 0.8, 1.9, g, gj, PairTensorRule::HARMONIC, a, b);
+    ASSERT_TRUE(a.allFinite() && b.allFinite()) << scale;
+    EXPECT_NEAR((a - big).norm(), 0.0, 1e-14 * big.norm()) << scale;
+    EXPECT_NEAR((b / scale - pair_conductivity_apply(Dy, Dx, 1.9, 0.8, gj, PairTensorRule::HARMONIC)).norm(), 0.0,
+                1e-14 * ref.norm())
+        << scale;
+    // as finite as dtensor own of the same tensors
+    EXPECT_TRUE(pair_conductivity_apply(Sx, Sy, 0.8, 1.9, g, PairTensorRule::OWN).allFinite());
+  }
+  // one side 1e160, the other 1: the smaller conductance (twice it at most), finite
+  DiffusionTensor huge = isotropic_tensor(1e160);
+  const Vec3 k = pair_conductivity_apply(isotropic_tensor(1.0), huge, 1.0, 1.0, g, PairTensorRule::HARMONIC);
+  EXPECT_NEAR(k.norm(), 2.0 * g.norm(), 1e-12);
+  // below the overflow: the expression of before, to the bit
+  const double Ki = 0.8 * 2.0, Kj = 1.9 * 0.7;
+  const Vec3 old = ((0.8 * Kj) * Dx.apply(g) + (1.9 * Ki) * Dy.apply(g)) * (1.0 / (Ki + Kj));
+  EXPECT_EQ(pair_conductivity_apply(Dx, Dy, 0.8, 1.9, g, PairTensorRule::HARMONIC), old);
+}
+
 // pair_density harmonic: antisymmetric, Eq. 6 where the densities agree, and a neighbour's weight
 // bounded by 2 m_j/rho_j whatever the density ratio
 TEST(PairTerms, HarmonicDensityDivergence)
@@ -373,4 +409,23 @@ TEST(RKL2, StagesAndWeights)
   }
   // R(0) = 1 (to round-off): a field with L = 0 (a linear one) and sum m u are kept
   for (int s : {2, 7, 33}) EXPECT_NEAR(rkl2_amplification(0.0, s), 1.0, 1e-14);
+}
+
+// issue 23: a step far beyond the explicit limit needed more stages than an int holds; the int
+// cast of the root (2e16 at ratio 1e32) and the search after it never ended. Beyond the cap the
+// count is cap + 1 (the fix's sts_max error), with no int overflow anywhere.
+TEST(RKL2, StageCountBeyondTheCapDoesNotOverflow)
+{
+  EXPECT_EQ(rkl2_stages(1e32, 40), 41);
+  EXPECT_EQ(rkl2_stages(1e300, 40), 41);
+  EXPECT_EQ(rkl2_stages(std::numeric_limits<double>::infinity(), 40), 41);
+  EXPECT_EQ(rkl2_stages(std::nan(""), 40), 41);
+  EXPECT_EQ(rkl2_stages(1e32), (1 << 20) + 1);    // the default cap
+  // at the cap itself: the cap
+  EXPECT_EQ(rkl2_stages(rkl2_max_ratio(40), 40), 40);
+  EXPECT_EQ(rkl2_stages(rkl2_max_ratio(40) * (1 + 1e-12), 40), 41);
+  EXPECT_EQ(rkl2_stages(123.4, 40), rkl2_stages(123.4));
+  // the real count for the message, and the largest ratio in double (no int s * s)
+  EXPECT_DOUBLE_EQ(rkl2_stages_needed(1e32), std::ceil(0.5 * (-1.0 + std::sqrt(9.0 + 1.6e33))));
+  EXPECT_DOUBLE_EQ(rkl2_max_ratio(100000), (1e10 + 1e5 - 2.0) / 4.0);
 }

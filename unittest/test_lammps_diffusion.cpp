@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -341,6 +342,67 @@ TEST(Parameters, VaryingKappaSetsTheStepLimit)
   EXPECT_LT(std::fabs(a.eval("f_diff[2]") - e0) / e0, 1e-13);
 }
 
+// issue 23: dtensor pair with conductivities near 1e160 stopped with a NaN (the harmonic mean's
+// products overflow) where dtensor own ran. The parabolic equation is scale-free: kappa x s over
+// a step dt/s is the same run, to round-off (s = 1e160), with either tensor rule.
+TEST(Parameters, HugeFiniteKappaIsTheScaledRun)
+{
+  for (const char *rule : {"pair", "own"}) {
+    struct Result {
+      std::vector<double> u0, u;
+      double limit;
+    };
+    auto run = [&](const std::string &scale, double dt) {
+      Lmp l;
+      l.cmd("variable kap atom " + scale + "*(1.0+0.5*sin(2*PI*x/10))");
+      diffusion_scene(l, "lesph", UINIT_SMOOTH, "1", "0.3", "0",
+                      std::string("kappa_par v_kap mode parabolic align field B dtensor ") + rule);
+      Result r;
+      r.limit = l.eval("f_diff");
+      r.u0 = field_u(l);
+      char ts[64];
+      std::snprintf(ts, sizeof ts, "timestep %.17g", dt > 0.0 ? dt : 0.5 * r.limit);
+      l.cmds({ts, "run 10 post no"});
+      r.u = field_u(l);
+      return r;
+    };
+    const Result ref = run("1.0", 0.0);
+    const Result big = run("1e160", 0.5 * ref.limit * 1e-160);
+    EXPECT_NEAR(big.limit, ref.limit * 1e-160, 1e-12 * ref.limit * 1e-160) << rule;
+    EXPECT_LT(max_abs_diff(big.u, ref.u), 1e-12) << rule;
+    EXPECT_GT(max_abs_diff(ref.u, ref.u0), 1e-2) << rule;    // and u did diffuse
+  }
+}
+
+// issue 23: doc/fix_hypdiff_diffusion.rst said dtensor own (and pair) "stay bounded" in the
+// wave regime with kappa over decades; own leaves the initial range there (tools/stability 4w:
+// 0.18 / 0.26 of it above / below, 0.40 / 0.37 across a kappa jump of 1e10 where the exact
+// amplitude stays 1), and pair grows without bound across such a jump on this glass. The doc
+// now gives those numbers; this pins own's: across kappa 1e-3 | 1e7 at x = 5 (tau 1e-3, the
+// wave regime on the fast side) u leaves [999.5, 1000.5] by 0.30 of the range in the first
+// 100 steps (measured), then relaxes back inside it: bounded, but not by the initial range.
+TEST(Parameters, DtensorOwnLeavesItsRangeAcrossAKappaJumpWaveThenRelaxes)
+{
+  Lmp l;
+  l.cmd("variable kap atom 1.0e-3+(1.0e7-1.0e-3)*(x>=5)");
+  diffusion_scene(l, "lesph", "1000.0+0.5*sin(2*PI*y/10)*sin(2*PI*z/10)", "1", "0", "0",
+                  "kappa_par v_kap tau 1e-3 align isotropic recon yes dtensor own dtreset yes");
+  l.cmds({"variable uu atom d_u", "compute umax all reduce max v_uu", "compute umin all reduce min v_uu"});
+  const auto excursion = [&] { return std::max(l.eval("c_umax") - 1000.5, 999.5 - l.eval("c_umin")); };
+  double early = 0.0;
+  for (int chunk = 0; chunk < 20; ++chunk) {
+    l.cmd("run 10 post no");
+    early = std::max(early, excursion());
+  }
+  l.cmd("run 600 post no");
+  const double late = excursion();
+  std::printf("dtensor own across a kappa jump 1e10, wave regime: excursion %.3e of the range in the first 200 "
+              "steps, %.3e at step 800\n", early, late);
+  EXPECT_GT(early, 0.1);    // it does leave the initial range
+  EXPECT_LT(early, 0.5);    // by a bounded amount
+  EXPECT_LT(late, 0.0);     // and is back inside it
+}
+
 // ---------------------------------------------------------------------------------------------
 // several channels coexist; the exact-solution compute; step control
 // ---------------------------------------------------------------------------------------------
@@ -431,13 +493,38 @@ TEST(StepControl, ValuesBeforeTheFirstRunAreZeroNotACrash)
 
 TEST(Parameters, SpeedWithZeroKappaMeansNoDiffusionThere)
 {
+  // kappa = 1 for x < 3, 0 elsewhere, speed 1 (tau = kappa/v^2: 0 where kappa = 0), u with a
+  // jump in y everywhere. A kappa = 0 atom gets no flux of its own (the harmonic conductance and
+  // the Eq. 12 speed are 0 there) and changes only through a pair with a conducting neighbour:
+  // the atoms farther than the largest support from every kappa > 0 atom keep u to the bit,
+  // while the conducting half diffuses. (Before issue 23 the test checked only that u changed
+  // somewhere: it would have passed had the kappa = 0 atoms diffused.)
   Lmp l;
-  l.cmd("variable kap atom 1.0*(x<5)");
+  l.cmd("variable kap atom 1.0*(x<3)");
   diffusion_scene(l, "lesph", "1.0+(y>5)", "1", "0", "0", "kappa_par v_kap speed 1.0 align isotropic");
   const std::vector<double> u0 = field_u(l);
   l.cmds({"timestep $(f_diff)", "run 10 post no"});
   const std::vector<double> u1 = field_u(l);
-  EXPECT_GT(max_abs_diff(u1, u0), 1e-2);
+  auto *atom = l.lmp->atom;
+  int flag, cols;
+  const double *h = atom->dvector[atom->find_custom("h", flag, cols)];
+  double hmax = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i) hmax = std::max(hmax, h[i]);
+  const double H = 2.0 * hmax;    // the largest support; pairs reach max(H_i, H_j)
+  int far = 0;
+  double far_du = 0.0, hot_du = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const double x = atom->x[i][0], du = std::fabs(u1[atom->tag[i] - 1] - u0[atom->tag[i] - 1]);
+    if (x < 3.0) hot_du = std::max(hot_du, du);
+    else if (x > 3.0 + H && x < 10.0 - H) {    // periodic: the conducting slab is also at x < 0
+      ++far;
+      far_du = std::max(far_du, du);
+    }
+  }
+  std::printf("kappa = 0 beyond one support (%d atoms): max |du| = %g; conducting slab: %g\n", far, far_du, hot_du);
+  EXPECT_GT(far, 50);
+  EXPECT_EQ(far_du, 0.0);
+  EXPECT_GT(hot_du, 1e-2);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -498,6 +585,11 @@ INSTANTIATE_TEST_SUITE_P(
                      {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rkl2 sts_max 2 align isotropic",
                       "run 0 post no", "timestep 1000", "run 1 post no"},
                      "more than sts_max"},
+        // issue 23: far beyond the explicit limit the stage count overflowed an int and the run hung
+        BadDiffusion{"sts_far_beyond_the_limit",
+                     {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rkl2 sts_max 40 align isotropic",
+                      "run 0 post no", "timestep 1e30", "run 1 post no"},
+                     "stages, more than sts_max 40"},
         BadDiffusion{"missing_kappa", {"fix d all hypdiff/diffusion tau 1 align isotropic"},
                      "kappa_par is required"},
         BadDiffusion{"tau_and_speed", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 speed 1"},

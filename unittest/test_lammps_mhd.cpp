@@ -3,6 +3,7 @@
 // includes the magnetic energy, a uniform field in a gas at rest stays put, the evolved B drives
 // fix hypdiff/diffusion align field B, the fields are declared only where asked, bad inputs.
 #include "atom.h"
+#include "fix.h"
 #include "lmp_fixture.h"
 #include "modify.h"
 
@@ -93,13 +94,31 @@ INSTANTIATE_TEST_SUITE_P(MHD, MHDConservation,
 
 TEST(MHD, BorveCorrectionBreaksMomentumOnlyWithFieldDivergence)
 {
-  // the correction is -f(beta) B_i (div B)_i: with tensile yes momentum is no longer exact, but
-  // the run is stable and the energy still conserved to the time error (it does little work)
-  Lmp l;
-  mhd_scene(l, "gradient lesph recon yes");
-  const double e0 = l.eval("c_p[4]");
-  l.cmd("run 40 post no");
-  EXPECT_LT(std::fabs(l.eval("c_p[4]") - e0) / e0, 5e-3);
+  // the correction is -f(beta) B_i (div B)_i (symmetric form): with tensile yes momentum is no
+  // longer exact, and its change follows the field's divergence: with the scene's divergence-free
+  // field (div B only the discretisation's) it stays small against a field with a divergence
+  // (B_x = 0.7 + 0.2 sin(2 pi x/10)); with tensile no the same divergent field keeps momentum to
+  // round-off. (Before issue 23 the test checked only the energy.) The run stays stable and
+  // conserves energy to the time error.
+  auto drift = [](const std::string &tensile, bool divergent, double *energy = nullptr) {
+    Lmp l;
+    mhd_scene(l, "gradient lesph recon yes tensile " + tensile);
+    if (divergent) l.cmds({"variable bx2 atom 0.7+0.2*sin(2*PI*x/10)", "set group all d2_B[1] v_bx2", "run 0 post no"});
+    const double p0[3] = {l.eval("c_p[1]"), l.eval("c_p[2]"), l.eval("c_p[3]")}, e0 = l.eval("c_p[4]");
+    l.cmd("run 20 post no");
+    double dp = 0.0;
+    for (int d = 0; d < 3; ++d) dp = std::max(dp, std::fabs(l.eval("c_p[" + std::to_string(d + 1) + "]") - p0[d]));
+    if (energy) *energy = std::fabs(l.eval("c_p[4]") - e0) / e0;
+    return dp;
+  };
+  double e_free = 1.0;
+  const double free = drift("yes", false, &e_free), div = drift("yes", true), off = drift("no", true);
+  std::printf("Borve momentum drift over 20 steps: div-free field %.3e, divergent field %.3e, tensile no %.3e\n",
+              free, div, off);
+  EXPECT_LT(off, 1e-12);
+  EXPECT_GT(div, 1e-3);
+  EXPECT_LT(free, 0.1 * div);
+  EXPECT_LT(e_free, 5e-3);
 }
 
 TEST(MHD, ThermoEnergyIncludesMagneticEnergy)
@@ -211,26 +230,79 @@ TEST(MHD, FieldReadFromADataFile)
   std::remove(file.c_str());
 }
 
+// fix hypdiff/diffusion align field B reads the d2_B that the MHD evolves, with no extra input.
+// Three channels step by step (run 1 at a time): A aligned with d2_B itself, C with a copy d2_Bc
+// refreshed from d2_B before every step, D with a copy frozen at the initial field. If the
+// channel follows the evolved field, A is C up to the field's change within one step, and both
+// differ from D by what the field's turning does to the conduction. (The test asserted only that
+// time advanced before issue 23.)
 TEST(MHD, DiffusionAlignsWithTheEvolvedField)
 {
-  // fix hypdiff/diffusion align field B reads the d2_B that the MHD evolves, with no extra input
-  Lmp l;
-  mhd_scene(l, "gradient lesph recon yes");
-  l.cmds({"fix cond all hypdiff/diffusion kappa_par 0.05 kappa_perp 0 tau 0.1 align field B",
-          "run 10 post no"});
-  EXPECT_GT(l.eval("time"), 0.0);
+  const int steps = 20;
+  struct Run {
+    std::vector<double> u;
+    double dB = 0.0;    // largest change of d2_B over the run
+  };
+  auto run = [&](const std::string &field, bool refresh) {
+    Lmp l;
+    mhd_scene(l, "gradient lesph recon yes");
+    l.cmds({"fix Bcopy all property/atom d2_Bc 3 ghost yes", "variable b1 atom d2_B[1]", "variable b2 atom d2_B[2]",
+            "variable b3 atom d2_B[3]", "set group all d2_Bc[1] v_b1", "set group all d2_Bc[2] v_b2",
+            "set group all d2_Bc[3] v_b3", "fix keep all store/state 0 d2_B[1] d2_B[2] d2_B[3]",
+            "fix cond all hypdiff/diffusion kappa_par 0.05 kappa_perp 0 tau 0.1 align field " + field});
+    for (int n = 0; n < steps; ++n) {
+      if (refresh) l.cmds({"set group all d2_Bc[1] v_b1", "set group all d2_Bc[2] v_b2", "set group all d2_Bc[3] v_b3"});
+      l.cmd("run 1 post no");
+    }
+    Run r;
+    auto *atom = l.lmp->atom;
+    int flag, cols;
+    const int iu = atom->find_custom("u", flag, cols), ib = atom->find_custom("B", flag, cols);
+    auto *keep = l.lmp->modify->get_fix_by_id("keep");
+    r.u.assign(atom->natoms, 0.0);
+    for (int i = 0; i < atom->nlocal; ++i) {
+      r.u[atom->tag[i] - 1] = atom->dvector[iu][i];
+      for (int d = 0; d < 3; ++d) r.dB = std::max(r.dB, std::fabs(atom->darray[ib][i][d] - keep->array_atom[i][d]));
+    }
+    return r;
+  };
+  const Run a = run("B", false), c = run("Bc", true), d = run("Bc", false);
+  double ac = 0.0, ad = 0.0;
+  for (size_t k = 0; k < a.u.size(); ++k) {
+    ac = std::max(ac, std::fabs(a.u[k] - c.u[k]));
+    ad = std::max(ad, std::fabs(a.u[k] - d.u[k]));
+  }
+  std::printf("align field B: the field changed by %.3e; u against the refreshed copy %.3e, against the frozen "
+              "copy %.3e\n", a.dB, ac, ad);
+  EXPECT_GT(a.dB, 0.05);        // the field does evolve
+  EXPECT_GT(ad, 1e-5);          // and its turning matters to the conduction
+  EXPECT_LT(ac, 0.05 * ad);     // which follows the evolved field
 }
 
 TEST(MHD, DivergenceDiagnostic)
 {
-  // compute hypdiff/atom divb = h |div B| / |B| (difference form): small for a smooth field
+  // compute hypdiff/atom divb = h |div B| / |B| (difference form): per atom exactly that of
+  // divb_raw; small for the scene's divergence-free field, and for a field with a divergence the
+  // analytic h |div B|/|B| on average (before issue 23 the test asserted mean >= 0, always true)
   Lmp l;
   mhd_scene(l, "gradient lesph");
-  l.cmds({"compute dv all hypdiff/atom divb", "compute dvmean all reduce ave c_dv", "run 0 post no"});
-  const double m = l.eval("c_dvmean");
-  std::printf("initial mean h|div B|/|B| = %.3e\n", m);
-  EXPECT_GE(m, 0.0);
-  EXPECT_LT(m, 0.05);
+  l.cmds({"compute dv all hypdiff/atom divb", "compute raw all hypdiff/atom divb_raw",
+          "variable bn atom sqrt(d2_B[1]^2+d2_B[2]^2+d2_B[3]^2)",
+          "variable chk atom abs(c_dv-d_h*abs(c_raw)/v_bn)", "compute chk all reduce max v_chk",
+          "compute dvmean all reduce ave c_dv", "thermo_style custom step c_dvmean c_chk", "run 0 post no"});
+  const double m_free = l.eval("c_dvmean");
+  EXPECT_LT(l.eval("c_chk"), 1e-14);
+  EXPECT_LT(m_free, 0.05);
+  // B_x = 0.7 + 0.2 sin(2 pi x/10): div B = 0.04 pi cos(2 pi x/10)
+  l.cmds({"variable bx2 atom 0.7+0.2*sin(2*PI*x/10)", "set group all d2_B[1] v_bx2",
+          "variable exact atom d_h*abs(0.04*PI*cos(2*PI*x/10))/v_bn", "compute exact all reduce ave v_exact",
+          "thermo_style custom step c_dvmean c_chk c_exact", "run 0 post no"});
+  const double m_div = l.eval("c_dvmean"), m_exact = l.eval("c_exact");
+  std::printf("mean h|div B|/|B|: divergence-free field %.3e; with a divergence %.3e (analytic %.3e)\n", m_free,
+              m_div, m_exact);
+  EXPECT_LT(l.eval("c_chk"), 1e-14);
+  EXPECT_NEAR(m_div, m_exact, 0.1 * m_exact);
+  EXPECT_LT(m_free, 0.02 * m_div);
 }
 
 TEST(MHD, NonFiniteFieldIsReportedOnItsAtom)
@@ -288,5 +360,151 @@ TEST(MHD, BadInputs)
   for (const auto &c : cases) {
     const std::string msg = error_of(c.setup, c.cmds);
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.cmds.back() << " -> " << msg;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// issue 23: the explicit decay rates of the MHD terms are in the step limit
+// ---------------------------------------------------------------------------------------------
+
+// The cleaning damping sigma c_h/h: with clean_sigma 10 the pair Courant step (0.15) made
+// sigma c_h dt/h ~ 2 and the energy of the unittest/inputs/mhd.in scene grew to 1e29 in 60 steps
+// while dt collapsed (this scene: dt 0.15 against the bound 0.08, checked below). The
+// limit is dt <= min(2 courant, 0.8)/(sigma c_h/h + max(div v, 0)/2) (hypdiff_mhd.h).
+TEST(MHDStepLimit, CleaningDampingIsInTheStepLimit)
+{
+  Lmp l;
+  mhd_scene(l, "gradient lesph recon yes clean_sigma 10");
+  // the bound without the div v part (>= the limit, and close to it: div v is small here)
+  l.cmds({"variable ch atom sqrt(10.0/9.0*d_u+(d2_B[1]^2+d2_B[2]^2+d2_B[3]^2)/d_rho)",
+          "variable dtc atom 0.8*d_h/(10.0*v_ch)", "compute dtc all reduce min v_dtc", "run 0 post no"});
+  const double dt0 = l.eval("dt"), bound = l.eval("c_dtc");
+  EXPECT_LE(dt0, bound * (1.0 + 1e-12));
+  EXPECT_GT(dt0, 0.9 * bound);
+  const double e0 = l.eval("c_p[4]");
+  l.cmds({"variable t equal time", "fix stop all halt 1 v_t >= 3.0 error continue", "run 200 post no"});
+  EXPECT_GT(l.eval("time"), 2.99);
+  EXPECT_LT(std::fabs(l.eval("c_p[4]") - e0) / e0, 1e-2);
+  EXPECT_GT(l.eval("dt"), 0.5 * dt0);
+}
+
+// The artificial resistivity: lambda_i = sum_j V_j alpha_B v_sig,B |rhat.k_ij| is the diagonal of
+// the resistive operator on B; with resist_alpha 10 (fast speed) the Courant step made
+// lambda dt ~ 6 and the energy of the unittest/inputs/mhd.in scene grew to 1e149 in 70 steps.
+// The limit min(2 courant, 0.8)/lambda scales as 1/alpha_B where it binds, and the run conserves
+// energy.
+TEST(MHDStepLimit, ResistivityIsInTheStepLimit)
+{
+  auto dt_at_setup = [](const std::string &alpha) {
+    Lmp l;
+    mhd_scene(l, "gradient sph resist_speed fast resist_alpha " + alpha);
+    return l.eval("dt");
+  };
+  const double dt10 = dt_at_setup("10"), dt20 = dt_at_setup("20");
+  EXPECT_NEAR(dt20 / dt10, 0.5, 1e-12);
+  // alpha_B 1 (the default) is below the Courant step's bound: the step is the Courant one
+  EXPECT_GT(dt_at_setup("1"), 5.0 * dt10);
+  Lmp l;
+  mhd_scene(l, "gradient sph resist_speed fast resist_alpha 10");
+  const double e0 = l.eval("c_p[4]"), dt0 = l.eval("dt");
+  l.cmds({"variable t equal time", "fix stop all halt 1 v_t >= 1.5 error continue", "run 400 post no"});
+  EXPECT_GT(l.eval("time"), 1.49);
+  EXPECT_LT(std::fabs(l.eval("c_p[4]") - e0) / e0, 1e-2);
+  EXPECT_GT(l.eval("dt"), 0.5 * dt0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// issue 23: a bad or absurd value on one atom is named on that atom, with the quantity and value
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+// the magnetised gas of unittest/inputs/mhd.in (optionally with per-atom masses)
+std::vector<std::string> bad_value_scene(const std::string &pair_extra, bool rmass = false)
+{
+  std::vector<std::string> s = {"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p"};
+  if (rmass) s.push_back("fix m all property/atom rmass ghost yes");
+  for (const std::string &c :
+       {"read_data " + GLASS, std::string(rmass ? "set group all mass 1.0" : "mass 1 1.0"), std::string("neighbor 0.5 bin"),
+        std::string("neigh_modify every 1 delay 0 check yes"), std::string("fix fl all hypdiff/fluid integrate yes"),
+        "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 gradient lesph recon yes mhd yes cutoff auto 1.6 " +
+            pair_extra,
+        std::string("pair_coeff * *"), std::string("variable u0 atom 1.0+0.5*sin(2*PI*x/lx)*cos(2*PI*y/ly)"),
+        std::string("set group all d_u v_u0"), std::string("variable vx0 atom 0.3*sin(2*PI*y/ly)"),
+        std::string("velocity all set v_vx0 0 0"), std::string("variable bx atom 0.8+0.2*sin(2*PI*z/lz)"),
+        std::string("variable by atom 0.3*cos(2*PI*x/lx)"), std::string("set group all d2_B[1] v_bx"),
+        std::string("set group all d2_B[2] v_by")})
+    s.push_back(c);
+  return s;
+}
+}    // namespace
+
+struct BadValue {
+  const char *name;
+  std::string pair_extra;
+  bool rmass;
+  std::vector<std::string> cmds;
+  std::vector<std::string> expect;    // every one in the message
+};
+class MHDBadValue : public ::testing::TestWithParam<BadValue> {};
+
+// Before issue 23 each of these named a neighbour of atom 17 (234, 29, 663, 995) and blamed
+// "the artificial viscosity overflows" (v, one huge B, a uniform huge B, a tiny mass), quoted a
+// finite force for a non-finite du/dt (u, a huge mass), or ran on silently (psi never checked)
+TEST_P(MHDBadValue, IsNamedOnItsAtomWithTheQuantity)
+{
+  const auto &c = GetParam();
+  const std::string msg = error_of(bad_value_scene(c.pair_extra, c.rmass), c.cmds);
+  for (const auto &e : c.expect) EXPECT_NE(msg.find(e), std::string::npos) << c.name << ": '" << e << "' in " << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    MHD, MHDBadValue,
+    ::testing::Values(
+        BadValue{"huge_velocity", "", false, {"set atom 17 vx 1e150", "run 5 post no"},
+                 {"atom 17 has a velocity v = (1e+150, 0, 0) for which the artificial viscosity"}},
+        BadValue{"overflowing_velocity", "", false, {"set atom 17 vx 1e200", "run 5 post no"},
+                 {"atom 17 has a non-finite kinetic energy", "1e+200"}},
+        BadValue{"huge_field_one_atom", "", false, {"set atom 17 d2_B[1] 1e100", "run 5 post no"},
+                 {"atom 17 has a magnetic field d2_B = (1e+100"}},
+        BadValue{"huge_uniform_field", "", false, {"set group all d2_B[1] 1e100", "run 5 post no"},
+                 {"has a magnetic field d2_B = (1e+100", "is the largest term of the non-finite force"}},
+        BadValue{"overflowing_uniform_field", "", false, {"set group all d2_B[1] 1e160", "run 5 post no"},
+                 {"has a non-finite magnetic energy density B^2/2 = inf: d2_B = (1e+160"}},
+        BadValue{"overflowing_psi", "", false, {"set atom 17 d_psi 1e300", "run 5 post no"},
+                 {"atom 17 has a non-finite cleaning energy", "1e+300"}},
+        BadValue{"huge_u", "", false, {"set atom 17 d_u 1e300", "run 5 post no"},
+                 {"atom 17 has u = 1e+300", "pressure force"}},
+        BadValue{"tiny_mass_number_density", "density number", true, {"set atom 17 mass 1e-300", "run 5 post no"},
+                 {"atom 17 has a density d_rho = ", "(mass 1e-300)"}},
+        BadValue{"huge_mass", "", true, {"set atom 17 mass 1e300", "run 5 post no"}, {"atom 17 has a mass m = 1e+300"}},
+        BadValue{"huge_mass_number_density", "density number", true, {"set atom 17 mass 1e300", "run 5 post no"},
+                 {"atom 17 has a mass m = 1e+300"}},
+        BadValue{"overflowing_clean_sigma", "clean_sigma 1.7e308", false, {"run 5 post no"},
+                 {"has a non-finite cleaning damping rate", "clean_sigma = 1.7e+308 is too large"}},
+        BadValue{"overflowing_resist_alpha", "resist_alpha 1e308 resist_speed fast", false, {"run 5 post no"},
+                 {"has a non-finite artificial resistivity rate", "resist_alpha = 1e+308 is too large"}}),
+    [](const auto &info) { return std::string(info.param.name); });
+
+// a NaN that no input command accepts (a fix or a restart could bring it): set in memory
+TEST(MHDBadValue, NonFiniteVelocityAndPsiAreNamedOnTheirAtom)
+{
+  for (const char *what : {"v", "psi"}) {
+    Lmp l;
+    l.cmds(bad_value_scene(""));
+    l.cmd("run 0 post no");
+    auto *atom = l.lmp->atom;
+    const int i = atom->map(17);
+    ASSERT_GE(i, 0);
+    int flag, cols;
+    if (std::string(what) == "v") atom->v[i][1] = std::nan("");
+    else atom->dvector[atom->find_custom("psi", flag, cols)][i] = std::nan("");
+    std::string msg = "(no error)";
+    try {
+      l.cmd("run 1 post no");
+    } catch (LAMMPS_NS::LAMMPSException &e) {
+      msg = e.what();
+    }
+    const std::string expect = std::string(what) == "v" ? "atom 17 has a non-finite velocity v = (" : "atom 17 has a non-finite cleaning field d_psi";
+    EXPECT_NE(msg.find(expect), std::string::npos) << what << ": " << msg;
   }
 }
