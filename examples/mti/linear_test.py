@@ -60,6 +60,19 @@ def rate(t, y, t1, t2):
     return 2.0 * p[0], r2
 
 
+def cpu_seconds(hist):
+    """Loop time x procs of the run's LAMMPS log (<tag>.log beside the history; summed over the
+    pieces of a resumed run), or nan."""
+    import re
+    log = hist[:-len(".hist")] + ".log" if hist.endswith(".hist") else hist + ".log"
+    if not os.path.exists(log):
+        return float("nan")
+    tot = 0.0
+    for m in re.finditer(r"Loop time of ([0-9.eE+-]+) on ([0-9]+) procs", open(log).read()):
+        tot += float(m.group(1)) * int(m.group(2))
+    return tot if tot > 0 else float("nan")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("hist", nargs="+")
@@ -82,8 +95,8 @@ def main():
         ex[ctrl] = exact(args.seed, args.eps, "iso" if ctrl else "aniso", ctrl, tend, args.n, args.eigen)
     rows = []
     print("| run | window (t_buoy) | measured 2 sigma t_buoy (r2) | exact | error | b: measured / exact "
-          "| a(0) run / exact | <B_z^2/B^2> at window end | t_end |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| a(t2)/a(t1): run / exact | <B_z^2/B^2> at window end | t_end | CPU s |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for i, (h, ctrl) in enumerate(runs):
         d = load(h)
         if d.shape[1] <= COL_TH:
@@ -95,14 +108,19 @@ def main():
         bm, _ = rate(d[:, COL_T], d[:, COL_B], t1, t2)
         be_, _ = rate(te, be, t1, t2)
         bz_end = float(np.interp(t2, d[:, COL_T], d[:, COL_BZ2]))
+        # the amplitude's growth factor over the window (robust where a changes sign: SPH)
+        g_run = float(np.interp(t2, d[:, COL_T], d[:, COL_A]) / np.interp(t1, d[:, COL_T], d[:, COL_A]))
+        g_ex = float(np.interp(t2, te, ae) / np.interp(t1, te, ae))
+        cpu = cpu_seconds(h)
         label = args.label[i] if i < len(args.label) else os.path.basename(h).replace(".hist", "")
         row = dict(run=label, hist=os.path.basename(h), control=ctrl, t1=t1, t2=t2, rate=rm, r2=r2,
                    exact=re_, error=rm - re_, rel_error=(rm - re_) / abs(re_), b_rate=bm, b_exact=be_,
-                   a0=float(d[0, COL_A]), a0_exact=float(ae[0]), bz2_end=bz_end, t_end=float(d[-1, COL_T]))
+                   a0=float(d[0, COL_A]), a0_exact=float(ae[0]), bz2_end=bz_end, t_end=float(d[-1, COL_T]),
+                   growth=g_run, growth_exact=g_ex, cpu=cpu)
         rows.append(row)
-        print(f"| {label} | {t1:.2f}-{t2:.2f} | {rm:+.3f} ({r2:.3f}) | {re_:+.3f} | {rm - re_:+.3f} "
-              f"({100 * row['rel_error']:+.0f} %) | {bm:+.3f} / {be_:+.3f} | {row['a0']:.3e} / {ae[0]:.3e} "
-              f"| {bz_end:.3f} | {row['t_end']:.2f} |")
+        rel = f" ({100 * row['rel_error']:+.0f} %)" if abs(re_) > 0.1 else ""
+        print(f"| {label} | {t1:.2f}-{t2:.2f} | {rm:+.3f} ({r2:.3f}) | {re_:+.3f} | {rm - re_:+.3f}{rel} | {bm:+.3f} / {be_:+.3f} | {g_run:+.3f} / {g_ex:.3f} "
+              f"| {bz_end:.3f} | {row['t_end']:.2f} | {cpu:.0f} |")
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(rows, fh, indent=1)

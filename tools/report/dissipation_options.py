@@ -29,7 +29,7 @@ import time
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 OPTIONS = [("min", ""), ("kappa", "vdiss kappa"), ("extrema", "diss_select extrema"),
            ("both", "vdiss kappa diss_select extrema")]
-RES = {"slab": ("res", [16, 32], {"orient": "par"}), "slab_perp": ("res", [16, 32], {"orient": "perp"}),
+RES = {"slab": ("res", [8, 16], {"orient": "par"}), "slab_perp": ("res", [8, 16], {"orient": "perp"}),
        "ring": ("N", [32, 64], {}), "pulse": ("N", [16, 24, 32], {})}
 MTI_NX = [8]
 
