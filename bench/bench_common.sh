@@ -3,6 +3,7 @@
 # NAME (the benchmark's name, for messages and the log folder); after it the caller has:
 #   BENCH ROOT LMP NSTEPS RANKS REP HC_FACTOR MPIRUN GLASS RESULTS LOGS WORK H
 #   run NAME RANKS NSTEPS INPUT -var...   one LAMMPS run, log in $LOGS/NAME_npRANKS.log
+#                                         ($LOGS = bench/results/logs_<name>/, ignored by git)
 #   usps LOG                              us per particle-step of the log's last run
 #   stats PREFIX RANKS                    "min median" of usps over the REPEAT repeats of a run
 #   machine_header ARGS...                the date / commit / machine / load lines of a result
@@ -48,5 +49,5 @@ machine_header() {
   echo "Date $(date -u +%Y-%m-%d), commit $(git -C "$ROOT" rev-parse --short HEAD), $(nproc) cores"
   echo "($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')), load before/after: $LOAD_BEFORE / $LOAD_AFTER."
 }
-# the committed logs name no machine paths: the checkout becomes <repo>
+# the logs name no machine paths (they can be passed on as they are): the checkout becomes <repo>
 scrub_logs() { sed -i "s|$ROOT|<repo>|g" "$LOGS"/*.log; }

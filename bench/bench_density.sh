@@ -11,7 +11,8 @@
 #
 # Environment: RHOSUM_FACTOR (default 10), RANKS (default "1 2"), REP (replication per
 # dimension of the 4096-particle glass, default 2 -> 32768 particles), MPIRUN (default mpirun).
-# Writes bench/results/density_vs_rhosum.md and the LAMMPS logs to bench/results/logs_density/.
+# Writes bench/results/density_vs_rhosum.md and the LAMMPS logs to bench/results/logs_density/
+# (ignored by git: the table is committed, the logs are not).
 set -euo pipefail
 
 BENCH="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -124,9 +125,9 @@ CPU="$(awk -F': ' '/^model name/ {print $2; exit}' /proc/cpuinfo)"
   done
   echo
   echo "CPU use: LAMMPS' \"% CPU use\" of the timed run (per rank); well below 100% means the ranks shared cores with other processes and the timings of that row are inflated."
-  echo "Logs: bench/results/logs_density/. Inputs: bench/inputs/hypdiff_density.in, bench/inputs/sph_rhosum.in."
+  echo "Logs: bench/results/logs_density/ (written by the run, not committed). Inputs: bench/inputs/hypdiff_density.in, bench/inputs/sph_rhosum.in."
 } > "$RESULTS/density_vs_rhosum.md"
 
-sed -i "s|$ROOT|<repo>|g" "$LOGS"/*.log    # no machine paths in the committed logs
+sed -i "s|$ROOT|<repo>|g" "$LOGS"/*.log    # no machine paths in the logs
 cat "$RESULTS/density_vs_rhosum.md"
 [ "$CHECK" = "identical" ] || { echo "bench_density: positions differ between runs" >&2; exit 2; }

@@ -6,7 +6,8 @@
 #
 # Environment: RANKS (default "1 2"), REP (replication of the 4096-particle glass per dimension,
 # default 2 -> 32768 particles), HC_FACTOR (sph/heatconduction runs NSTEPS x HC_FACTOR steps,
-# default 5), MPIRUN. Writes bench/results/diffusion_vs_heatconduction.md (+ logs).
+# default 5), MPIRUN. Writes bench/results/diffusion_vs_heatconduction.md
+# and the LAMMPS logs to bench/results/logs_diffusion/ (ignored by git).
 set -euo pipefail
 NAME=bench_diffusion
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/bench_common.sh"

@@ -7,7 +7,8 @@
 #
 # Environment: RANKS (default "1 2"), REP (replication of the 4096-particle glass per dimension,
 # default 2 -> 32768 particles), HC_FACTOR (sph/idealgas runs NSTEPS x HC_FACTOR steps,
-# default 5), MPIRUN. Writes bench/results/hydro_vs_idealgas.md (+ logs).
+# default 5), MPIRUN. Writes bench/results/hydro_vs_idealgas.md
+# and the LAMMPS logs to bench/results/logs_hydro/ (ignored by git).
 set -euo pipefail
 NAME=bench_hydro
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/bench_common.sh"

@@ -8,7 +8,8 @@
 #   bash bench/bench_mhd.sh [LMP] [NSTEPS]
 #
 # Environment: BASE_LMP (optional: lmp built from the commit before MHD), REPEAT (3), RANKS ("1"),
-# REP (2 -> 32768 particles), MPIRUN. Writes bench/results/mhd_vs_hydro.md (+ logs).
+# REP (2 -> 32768 particles), MPIRUN. Writes bench/results/mhd_vs_hydro.md
+# and the LAMMPS logs to bench/results/logs_mhd/ (ignored by git).
 set -euo pipefail
 NAME=bench_mhd
 RANKS="${RANKS:-1}"

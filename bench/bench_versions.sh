@@ -8,8 +8,8 @@
 # Environment: BASE_LMP (required), REPEAT (3), RANKS ("1"), REP (2 -> 32768 particles), MPIRUN,
 # SUFFIX (a second comparison kept beside the first: versions_SUFFIX.md, logs_versions_SUFFIX/),
 # ONLY (an extended regex: only the variants whose name matches, e.g. ONLY='^hydro_gdsph').
-# Writes bench/results/versions.md (+ logs): min and median per variant and binary, and the
-# ratio new/base of each.
+# Writes bench/results/versions.md: min and median per variant and binary, and the ratio new/base
+# of each; the LAMMPS logs go to bench/results/logs_versions[_SUFFIX]/ (ignored by git).
 set -euo pipefail
 NAME=bench_versions${SUFFIX:+_$SUFFIX}
 RANKS="${RANKS:-1}"
