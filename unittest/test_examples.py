@@ -137,17 +137,21 @@ def mti(lmp, ex):
         print(f"mti nx=8 {gradient} recon {recon}: E_kin(0.6 t_b)/E_kin(0) {res[gradient + recon][0]:.3f}, "
               f"<B_z^2/B^2> {res[gradient + recon][1]:.4f}")
     (el, bl), (es, bs), (esr, bsr) = res["lesphyes"], res["sphno"], res["sphyes"]
-    # The growth rate held in a band: the mean rate of E_kin(band) over the run, ln(E(0.6)/E(0))/0.6
-    # t_buoy (a least-squares rate is meaningless at this size: r^2 < 0.5, the E_kin history is not
-    # exponential over 0.6 t_buoy). Measured: LESPH + recon +0.26 (ratio 1.17, <B_z^2/B^2> 0.063),
-    # SPH -0.97 (0.56, 0.0016), SPH + recon -0.99 (0.55, 0.0022). Bands: +-0.25 around LESPH's, and
-    # SPH's below zero by at least 0.6 (the paper's ordering: SPH's dissipation damps the seed).
+    # The mean rate of E_kin(band) over the run, ln(E(0.6)/E(0))/0.6 t_buoy, held in bands around the
+    # measured values (a least-squares rate is meaningless at this size: the particle sum is mostly
+    # glass noise, and the seed is not the growing mode; the linear test below compares with the
+    # exact solution instead). Measured with vdiss kappa (the default since issue 21): LESPH + recon
+    # -0.41 (ratio 0.78, <B_z^2/B^2> 0.060), SPH -1.73 (0.35, 0.0015), SPH + recon -1.85 (0.33,
+    # 0.0018). With vdiss min (sessions 1-9) they were +0.26, -0.97, -0.99: the isotropic Eq. 11 term
+    # erased the band's contrast (0.24 left after 5 t_buoy at nx 8, 0.83 with kappa) and the layer's
+    # adjustment to it fed E_kin. The ordering is the paper's: SPH's dissipation damps the seed.
     tspan = 0.6
     rl, rs, rsr = (math.log(e) / tspan for e in (el, es, esr))
-    check(0.0 < rl < 0.5, f"mti nx=8 LESPH + recon: mean E_kin rate {rl:+.3f}/t_buoy in (0, 0.5)")
+    check(-0.7 < rl < -0.1, f"mti nx=8 LESPH + recon: mean E_kin rate {rl:+.3f}/t_buoy in (-0.7, -0.1)")
     check(bl > 0.045, f"mti nx=8 LESPH + recon turns the field: <B_z^2/B^2> {bl:.4f} > 0.045")
     for name, r, b in (("SPH", rs, bs), ("SPH + recon", rsr, bsr)):
-        check(-1.5 < r < -0.6, f"mti nx=8 {name} damps the seed: mean E_kin rate {r:+.3f}/t_buoy in (-1.5, -0.6)")
+        check(-2.2 < r < -1.3, f"mti nx=8 {name} damps the seed: mean E_kin rate {r:+.3f}/t_buoy in (-2.2, -1.3)")
+        check(r < rl - 0.8, f"mti nx=8 {name} damps the seed faster than LESPH + recon: {r:+.3f} < {rl:+.3f} - 0.8")
         check(b < 0.2 * bl, f"mti nx=8 {name}: <B_z^2/B^2> {b:.4f} < 0.2 x LESPH's {bl:.4f}")
     print(f"MTI checks: {time.monotonic() - t0:.1f} s")
 
@@ -182,8 +186,9 @@ def mti_linear(lmp, ex):
         print(f"mti linear nx=8 {name}: at {d[i, 0]:.3f} t_buoy a/exact {ratio[gradient][0]:.3f}, "
               f"b/exact {ratio[gradient][1]:.3f}")
     (al, bl), (as_, bs) = ratio["lesph"], ratio["sph"]
-    # measured: LESPH + recon a 0.62, b 0.92; SPH a 0.10, b 0.85 (at 0.21 t_buoy)
-    check(0.5 < al < 0.75, f"mti linear nx=8 LESPH + recon: a/exact {al:.3f} in (0.5, 0.75) at 0.2 t_buoy")
+    # measured: LESPH + recon a 0.70, b 0.93; SPH a 0.17, b 0.86 (at 0.2 t_buoy; vdiss min: 0.65 /
+    # 0.93 and 0.10 / 0.86)
+    check(0.55 < al < 0.85, f"mti linear nx=8 LESPH + recon: a/exact {al:.3f} in (0.55, 0.85) at 0.2 t_buoy")
     check(0.88 < bl < 0.96, f"mti linear nx=8 LESPH + recon: b/exact {bl:.3f} in (0.88, 0.96) at 0.2 t_buoy")
     check(as_ < 0.5 * al and bs < bl, f"mti linear nx=8: SPH keeps less of the mode than LESPH + recon "
           f"(a/exact {as_:.3f} < 0.5 x {al:.3f}, b/exact {bs:.3f} < {bl:.3f})")

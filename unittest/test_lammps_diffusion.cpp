@@ -180,7 +180,7 @@ TEST(Alignment, PerpendicularSlabKeepsItsStep)
   EXPECT_GT(par, 8.0 * perp_noalpha);
 }
 
-// Eq. 12 as Owens's ChaNGa has it (vdiss kappa: v capped at kappa/h) and the stabilising term only
+// Eq. 12 as Owens's ChaNGa has it (vdiss kappa, the default: v capped at kappa/h) and the stabilising term only
 // where the pair's slopes disagree (diss_select extrema): the perpendicular leak of a small-kappa
 // step in the wave regime (sqrt(kappa/tau) = 3 > c_s = 1.29, kappa/h = 0.04), which is all the
 // isotropic Eq. 11 term's. The numerical diffusivity alpha v h/2 drops from ~0.8 (v = c_s) to
@@ -198,7 +198,7 @@ TEST(Alignment, Eq12KappaCapAndExtremaSelectionCutTheLeak)
     for (size_t k = 0; k < u0.size(); ++k) s += std::fabs(u1[k] - u0[k]);
     return s / u0.size();
   };
-  const double lmin = leak(""), lkappa = leak("vdiss kappa"), lext = leak("diss_select extrema"),
+  const double lmin = leak("vdiss min"), lkappa = leak(""), lext = leak("vdiss min diss_select extrema"),
                lboth = leak("vdiss kappa diss_select extrema"), lnone = leak("alpha 0");
   std::printf("perpendicular leak L1: vdiss min %.4g, kappa %.4g, extrema %.4g, both %.4g, alpha 0 %.4g\n",
               lmin, lkappa, lext, lboth, lnone);
@@ -269,13 +269,15 @@ TEST(Parameters, SpeedSoundIsTheGasSoundSpeedAsUChanges)
                   "kappa_par 0.5 speed v_spd every 1000 gamma 1.6666666666666667 align field B");
   c.cmds({"timestep $(0.5*f_diff)", "run 20 post no"});
   EXPECT_GT(max_abs_diff(field_u(a), field_u(c)), 1e-6);
-  // the hyperbolic step limit follows the gas, not kappa: 100 x kappa, the same step
+  // the hyperbolic step limit follows the gas, not kappa: 100 x kappa, the same step (with vdiss
+  // min, whose Eq. 11 speed is the gas's too; vdiss kappa caps it at kappa/h, so at the small kappa
+  // the dissipation's own limit C h/(alpha v) is longer there)
   Lmp d;
   diffusion_scene(d, "lesph", UINIT_SMOOTH, "1", "0", "0",
-                  "kappa_par 50 speed sound 0.7 gamma 1.6666666666666667 align field B");
+                  "kappa_par 50 speed sound 0.7 gamma 1.6666666666666667 align field B vdiss min");
   Lmp e;
   diffusion_scene(e, "lesph", UINIT_SMOOTH, "1", "0", "0",
-                  "kappa_par 0.5 speed sound 0.7 gamma 1.6666666666666667 align field B");
+                  "kappa_par 0.5 speed sound 0.7 gamma 1.6666666666666667 align field B vdiss min");
   EXPECT_NEAR(d.eval("f_diff"), e.eval("f_diff"), 1e-12 * e.eval("f_diff"));
 }
 

@@ -91,7 +91,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
                                    // (always dissipative), else from the pair gradient gbar
   double alpha = -1.0;             // < 0: default (1 with recon, 0.5 without, 0 parabolic)
   double beta = 1.0;
-  HypDiff::SpeedRule speed_rule = HypDiff::SpeedRule::MIN;
+  HypDiff::SpeedRule speed_rule = HypDiff::SpeedRule::KAPPA;    // vdiss kappa (issue 21 §1)
   bool diss_aligned = false;       // Eq. 12 with the pair-direction diffusivity r.D.r (keyword diss_aligned)
   bool diss_extrema = false;       // Eq. 11 only where the pair's slopes disagree (diss_select extrema)
   double gamma = 5.0 / 3.0;

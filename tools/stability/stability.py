@@ -172,7 +172,7 @@ CASES = []
 for tau in (1e-5, 1e-8):
     CASES.append(base(
         name=f"1 stiff tau={tau:g}", tau=tau,
-        what="Gaussian pulse, kappa 0.01 along x, vdiss min, fixed dt = 0.3 h/c_s,max to t = 1.5",
+        what="Gaussian pulse, kappa 0.01 along x, vdiss kappa (the default), fixed dt = 0.3 h/c_s,max to t = 1.5",
         fix=f"kappa_par 0.01 kappa_perp 0 tau {tau!r} align fixed 1 0 0 recon yes",
         computes=PULSE_ERR.format(k=0.01, model="model parabolic"), print1=L1,
         timestep=ts_sound(1.5), dump=os.path.join(DUMPS, f"stiff_{tau:g}.dump"),
@@ -343,9 +343,15 @@ for grad in ("lesph", "sph"):
              "t = 0.06 (~2 sound crossings of the hot gas)",
         gradient=grad, u="1.0e-3+(1.0e3-1.0e-3)*(x>=0.5)", tend=0.06, **HYDRO))
 CASES.append(base(
-    name="H1 isobaric contact, hydro, lesph, density mass", expect_fail=True,
-    what="as H1 lesph with density mass (the hydro's default mass sum): expected u < 0",
+    name="H1 isobaric contact, hydro, lesph, density mass",
+    what="as H1 lesph with density mass (the hydro's default mass sum); positive since vdiss kappa "
+         "(issue 21: the Eq. 11 term no longer floods the dilute side)",
     u="1.0e-3+(1.0-1.0e-3)*(x>=0.5)", tend=0.5, density="mass", **HYDRO))
+CASES.append(base(
+    name="H1 isobaric contact, hydro, lesph, density mass, vdiss min", expect_fail=True,
+    what="as the case above with vdiss min (the default before issue 21): expected u < 0",
+    u="1.0e-3+(1.0-1.0e-3)*(x>=0.5)", tend=0.5, density="mass",
+    **dict(HYDRO, fix=HYDRO["fix"] + " vdiss min")))
 
 # 8. particles nearly on top of each other (1e-6 of the spacing)
 D = 1e-6 / N
@@ -360,21 +366,36 @@ CASES.append(base(
     fix="kappa_par 0.01 tau 0.01 align isotropic recon yes dtreset yes",
     timestep=ts_dtreset(64)))
 
-# 9. disordered (random) positions
-for grad in ("lesph", "sph"):
-    CASES.append(base(
-        name=f"9 random positions {grad}", tau=0.01, gradient=grad,
-        what=f"4096 uniformly random particles (create_atoms random), gradient {grad}, pulse, "
-             "along x, 64 steps",
-        geometry=random_box(4096, 4711),
-        fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes dtreset yes",
-        timestep=ts_dtreset(64)))
+# 9. disordered (random) positions. The anisotropic LESPH operator is not monotone on a random
+# set (C_i condition numbers up to 17): it needs the Eq. 11 term at the sound/signal speed (vdiss
+# min) to keep the range. With vdiss kappa (the default since issue 21: v capped at kappa/h, here
+# 8x smaller) it makes new extrema (1.4e-3 of the range at courant_parabolic 0.1) and at the
+# default step, which the capped term no longer limits, u < 0 (the fix stops the run): a known
+# limitation (doc/fix_hypdiff_diffusion.rst), not a silent failure.
 CASES.append(base(
-    name="9 random positions lesph, courant 0.1", tau=0.01,
-    what="as '9 random positions lesph' with courant 0.1 (a third of the default step), 192 steps",
+    name="9 random positions sph", tau=0.01, gradient="sph",
+    what="4096 uniformly random particles (create_atoms random), gradient sph, pulse, along x, 64 steps",
     geometry=random_box(4096, 4711),
-    fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes courant 0.1 dtreset yes",
+    fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes dtreset yes",
+    timestep=ts_dtreset(64)))
+CASES.append(base(
+    name="9 random positions lesph, vdiss min", tau=0.01, gradient="lesph",
+    what="as above with gradient lesph and vdiss min (the robust choice on disordered sets), 64 steps",
+    geometry=random_box(4096, 4711),
+    fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes dtreset yes vdiss min",
+    timestep=ts_dtreset(64)))
+CASES.append(base(
+    name="9 random positions lesph, vdiss min, courant 0.1", tau=0.01,
+    what="as '9 random positions lesph, vdiss min' with courant 0.1 (a third of the default step), 192 steps",
+    geometry=random_box(4096, 4711),
+    fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes courant 0.1 dtreset yes vdiss min",
     timestep=ts_dtreset(192)))
+CASES.append(base(
+    name="9 random positions lesph (default vdiss kappa)", tau=0.01, gradient="lesph", expect_fail=True,
+    what="as above with the default vdiss kappa: the known limitation, expected u < 0 (caught)",
+    geometry=random_box(4096, 4711),
+    fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes dtreset yes",
+    timestep=ts_dtreset(64)))
 
 # 10. long runs (1e4 steps; 1e5, issue 11 §2, about 2 min, left out by --skip-long), 512
 # particles, toroidal field, noisy data
@@ -405,9 +426,17 @@ CASES.append(base(
     timestep=ts_dtreset(100)))
 
 # 12. (extra) hyperbolic courant too large: prototype-findings §2 (alpha C v_diss/v >~ 0.6 grows)
+# With vdiss kappa (the default since issue 21) the Eq. 11 term (v = kappa/h = 0.16 here) no longer
+# sets that limit: courant 0.8 is stable and bounded
 CASES.append(base(
-    name="12 hyperbolic C=0.8 (too large)", tau=0.01, expect_fail=True,
-    what="pulse along x, recon yes (alpha 1), courant 0.8: expected growth, 200 steps",
+    name="12 hyperbolic C=0.8, vdiss min (too large)", tau=0.01, expect_fail=True,
+    what="pulse along x, recon yes (alpha 1), vdiss min, courant 0.8: expected growth, 200 steps",
+    u=PULSE + "+0.01*random(0.0,1.0,99)",
+    fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes courant 0.8 dtreset yes vdiss min",
+    timestep=ts_dtreset(200)))
+CASES.append(base(
+    name="12 hyperbolic C=0.8, vdiss kappa", tau=0.01,
+    what="as above with the default vdiss kappa: stable and bounded, 200 steps",
     u=PULSE + "+0.01*random(0.0,1.0,99)",
     fix="kappa_par 0.01 kappa_perp 0 tau 0.01 align fixed 1 0 0 recon yes courant 0.8 dtreset yes",
     timestep=ts_dtreset(200)))
