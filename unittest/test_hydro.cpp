@@ -64,6 +64,57 @@ TEST(Viscosity, BalsaraSwitch)
   EXPECT_GE(balsara_switch(0.0, 0.0, 0.0, 1.0), 0.0);
 }
 
+TEST(Viscosity, Gasoline2ShockIndicator)
+{
+  // 1D compression along the pressure gradient: D = dv_x/dx (1.5 (d - d/3) = d), S = |d|, D/S = -1
+  Mat3 M = Mat3::Zero();
+  M(0, 0) = -2.0;
+  ShockIndicator s = gasoline2_shock_indicator(M, Vec3(3.0, 0.0, 0.0));
+  EXPECT_NEAR(s.D, -2.0, 1e-14);
+  EXPECT_NEAR(s.ratio(), -1.0, 1e-14);
+  // the same compression seen across the pressure gradient: D = 1.5 (0 - (-2)/3) = 1 (no shock)
+  s = gasoline2_shock_indicator(M, Vec3(0.0, 1.0, 0.0));
+  EXPECT_NEAR(s.D, 1.0, 1e-14);
+  // a pure shear v_x = y: D = 0 along x or y, S = 1/sqrt(2)
+  M = Mat3::Zero();
+  M(0, 1) = 1.0;
+  s = gasoline2_shock_indicator(M, Vec3(1.0, 0.0, 0.0));
+  EXPECT_NEAR(s.D, 0.0, 1e-15);
+  EXPECT_NEAR(s.S, std::sqrt(0.5), 1e-15);
+  // a uniform pressure (no direction): D = 0 for expansion, -div v/2 for compression
+  M = -Mat3::Identity();
+  EXPECT_NEAR(gasoline2_shock_indicator(M, Vec3::Zero()).D, 1.5, 1e-14);
+  EXPECT_NEAR(gasoline2_shock_indicator(-M, Vec3::Zero()).D, 0.0, 1e-15);
+}
+
+TEST(Viscosity, Gasoline2LimiterAndAlpha)
+{
+  EXPECT_NEAR(gasoline2_limiter(-1.0), 1.0, 1e-15);          // pure compression around: xi = 1
+  EXPECT_NEAR(gasoline2_limiter(0.0), 1.0 / 16.0, 1e-15);    // shear / noise: 1/16
+  EXPECT_NEAR(gasoline2_limiter(1.0), 0.0, 1e-15);           // expansion: 0
+  EXPECT_EQ(gasoline2_limiter(-3.0), 1.0);
+  EXPECT_EQ(gasoline2_limiter(2.5), 0.0);
+  EXPECT_NEAR(gasoline2_limiter_weight(0.0, 1.0), 1.0, 1e-15);
+  EXPECT_NEAR(gasoline2_limiter_weight(1.0, 1.0), 1.0 - 1.0 / 16.0, 1e-15);
+  EXPECT_EQ(gasoline2_limiter_weight(2.0, 1.0), 0.0);
+  const double h = 0.5, vsig = 2.0, amax = 2.0, l = 0.1;
+  // a steepening compression: A = 2 xi (2h)^2 |dD/dt| = 2 * 1 * 1 * 10 = 20, alpha = 2 * 20 / 24
+  EXPECT_NEAR(gasoline2_alpha(0.0, -1.0, 0.0, 0.1, 1.0, h, vsig, amax, l), amax * 20.0 / 24.0, 1e-14);
+  // the jump is immediate even from a larger old alpha below the target
+  EXPECT_NEAR(gasoline2_alpha(0.5, -1.0, 0.0, 0.1, 1.0, h, vsig, amax, l), amax * 20.0 / 24.0, 1e-14);
+  // a relaxing compression (dD/dt > 0) or an expansion: decay towards 0 on tau = h/(l vsig) = 2.5
+  EXPECT_NEAR(gasoline2_alpha(1.0, -1.0, -2.0, 0.1, 1.0, h, vsig, amax, l), std::exp(-0.1 / 2.5), 1e-14);
+  EXPECT_NEAR(gasoline2_alpha(1.0, 1.0, 2.0, 0.1, 1.0, h, vsig, amax, l), std::exp(-0.1 / 2.5), 1e-14);
+  // a larger alpha than the target decays to it, not below
+  const double target = amax * 20.0 / 24.0;
+  EXPECT_NEAR(gasoline2_alpha(2.0, -1.0, 0.0, 0.1, 1.0, h, vsig, amax, l),
+              target - (target - 2.0) * std::exp(-0.1 / 2.5), 1e-14);
+  // the set-up evaluation of a run (dt = 0) keeps alpha
+  EXPECT_EQ(gasoline2_alpha(0.7, -1.0, 0.0, 0.0, 1.0, h, vsig, amax, l), 0.7);
+  // bounded by alpha_max for any steepening
+  EXPECT_LE(gasoline2_alpha(0.0, -1e6, 0.0, 1e-6, 1.0, h, vsig, amax, l), amax);
+}
+
 TEST(Reconstruction, LinearVelocityFieldHasNoMidpointJump)
 {
   // v = A x: the midpoint values agree, so a smooth compression carries no viscosity

@@ -35,6 +35,68 @@ inline double balsara_switch(double divv, double curlv, double c, double h)
   return d > 0.0 ? a / d : 1.0;
 }
 
+// ---- Gasoline2's time-dependent shock detector (Wadsley et al. 2017 after Cullen & Dehnen 2010;
+// physics.md §4.3c, as ChaNGa's CULLENALPHA implements it; pair_style hypdiff/hydro av_switch
+// gasoline2). Per particle, from the velocity-gradient tensor M (dv_a/dx_b) and grad P:
+//   n = grad P / |grad P|  (0 where grad P = 0),   D0 = n.M.n,
+//   D = 1.5 (D0 - div v / 3) where div v < 0, else D0          (the shock indicator)
+//   S = |sym M|_F                                              (the full strain, for the limiter)
+struct ShockIndicator {
+  double D = 0.0;    // shock indicator (velocity gradient along the pressure gradient)
+  double S = 0.0;    // Frobenius norm of the symmetric part of M
+  double ratio() const { return S > 0.0 ? D / S : 0.0; }
+};
+inline ShockIndicator gasoline2_shock_indicator(const Mat3 &M, const Vec3 &gradP)
+{
+  ShockIndicator out;
+  const double gn = gradP.norm();
+  const Vec3 n = gn > 0.0 ? Vec3(gradP / gn) : Vec3::Zero();
+  const double d0 = n.dot(M * n);
+  const double divv = M.trace();
+  out.D = divv < 0.0 ? 1.5 * (d0 - divv / 3.0) : d0;
+  out.S = (0.5 * (M + M.transpose())).norm();
+  return out;
+}
+// The limiter xi(R) of the neighbours' kernel-weighted mean R of D/S: ((1 - R)/2)^4, 1 where
+// 1 - R > 2 (pure compression everywhere around: R = -1), 0 where 1 - R < -1 (ChaNGa's clamps).
+inline double gasoline2_limiter(double R)
+{
+  const double a = 1.0 - R;
+  if (a < -1.0) return 0.0;
+  if (a > 2.0) return 1.0;
+  const double q = 0.5 * a;
+  return (q * q) * (q * q);
+}
+// One update of the particle's alpha (the viscosity coefficient, in units of av_alpha, av_beta)
+// over dt since the last force evaluation. Where the flow converges more and more (D < 0 and
+// dD/dt < 0) the target is alpha_loc = alpha_max A/(A + v_sig^2), A = 2 xi (2h)^2 |dD/dt|, else 0;
+// alpha jumps up to alpha_loc at once and otherwise decays towards it on tau = h/(decay v_sig).
+// dt <= 0 (the set-up evaluation of a run): alpha is kept.
+inline double gasoline2_alpha(double alpha, double D, double D_old, double dt, double xi, double h,
+                              double vsig, double alpha_max, double decay)
+{
+  if (!(dt > 0.0)) return alpha;
+  const double dDdt = (D - D_old) / dt;
+  double alpha_loc = 0.0;
+  if (D < 0.0 && dDdt < 0.0) {
+    const double A = 2.0 * xi * (4.0 * h * h) * std::fabs(dDdt);
+    const double v2 = vsig * vsig;
+    alpha_loc = A + v2 > 0.0 ? alpha_max * A / (A + v2) : 0.0;
+  }
+  if (alpha_loc >= alpha) return alpha_loc;
+  if (!(vsig > 0.0) || !(decay > 0.0)) return alpha;
+  const double tau = h / (decay * vsig);
+  return alpha_loc - (alpha_loc - alpha) * std::exp(-dt / tau);
+}
+// The kernel-weighted mean of the neighbours' D/S uses ChaNGa's weight m_j (1 - (r/2h)^4)
+// (the particle itself included with weight m_i).
+inline double gasoline2_limiter_weight(double r, double h)
+{
+  const double q = r / (2.0 * h);
+  const double q2 = q * q;
+  return q < 1.0 ? 1.0 - q2 * q2 : 0.0;
+}
+
 // ---- Monaghan viscosity (gasoline form) ----
 // mu_ij = hbar v_ij.r_ij / (r^2 + 0.01 hbar^2) for approaching pairs (v.r < 0), else 0.
 HYPDIFF_PAIR_INLINE double av_mu(double hbar, double vr, double rsq)
