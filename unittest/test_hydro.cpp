@@ -85,6 +85,10 @@ TEST(Viscosity, Gasoline2ShockIndicator)
   M = -Mat3::Identity();
   EXPECT_NEAR(gasoline2_shock_indicator(M, Vec3::Zero()).D, 1.5, 1e-14);
   EXPECT_NEAR(gasoline2_shock_indicator(-M, Vec3::Zero()).D, 0.0, 1e-15);
+  // the softened direction: |grad P| = soft halves n, so D0 = n.M.n is a quarter
+  M = Mat3::Zero();
+  M(0, 0) = 2.0;    // expansion: D = D0
+  EXPECT_NEAR(gasoline2_shock_indicator(M, Vec3(0.3, 0.0, 0.0), 0.3).D, 0.5, 1e-14);
 }
 
 TEST(Viscosity, Gasoline2LimiterAndAlpha)

@@ -102,8 +102,68 @@ INSTANTIATE_TEST_SUITE_P(Hydro, HydroConservation,
                          ::testing::Values(HydroCase{"gdsph", "gradient sph"},
                                            HydroCase{"lesph", "gradient lesph"},
                                            HydroCase{"lesph_recon", "gradient lesph recon yes"},
-                                           HydroCase{"sph_no_balsara", "gradient sph balsara no"}),
+                                           HydroCase{"sph_no_balsara", "gradient sph balsara no"},
+                                           HydroCase{"lesph_recon_gasoline2", "gradient lesph recon yes av_switch gasoline2"}),
                          [](const auto &info) { return std::string(info.param.name); });
+
+// av_switch none is the older balsara no (the same pair terms, to the bit); av_switch balsara the
+// default (balsara yes)
+TEST(Hydro, AvSwitchNoneIsBalsaraNo)
+{
+  auto forces = [](const std::string &args) {
+    Lmp l;
+    hydro_scene(l, "gradient lesph recon yes " + args, "1.0+0.5*sin(2*PI*x/10)");
+    l.cmd("run 5 post no");
+    std::vector<double> out;
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i)
+      for (int d = 0; d < 3; ++d) out.push_back(l.lmp->atom->f[i][d]);
+    return out;
+  };
+  EXPECT_EQ(forces("av_switch none"), forces("balsara no"));
+  EXPECT_EQ(forces("av_switch balsara"), forces(""));
+  EXPECT_NE(forces("av_switch none"), forces(""));
+}
+
+// av_switch gasoline2 declares d_alpha and d_shock (fields of the fluid: restart, dump, ranks);
+// no other choice does
+TEST(Hydro, Gasoline2FieldsDeclaredOnlyWhenChosen)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro neighbors 64", "pair_coeff * *"});
+  int flag, cols;
+  EXPECT_LT(l.lmp->atom->find_custom("alpha", flag, cols), 0);
+  EXPECT_LT(l.lmp->atom->find_custom("shock", flag, cols), 0);
+  l.cmd("pair_style hypdiff/hydro neighbors 64 av_switch gasoline2");
+  EXPECT_GE(l.lmp->atom->find_custom("alpha", flag, cols), 0);
+  EXPECT_GE(l.lmp->atom->find_custom("shock", flag, cols), 0);
+  EXPECT_NE(l.lmp->modify->get_fix_by_id("fl_KDK_alpha"), nullptr);
+}
+
+// Gasoline2's switch: alpha stays near 0 in a gas at rest and in a pure shear (no compression),
+// rises at once where the flow converges more and more (up to av_alpha_max), and decays where it
+// stops converging
+TEST(Hydro, Gasoline2AlphaOnlyWhereTheFlowConverges)
+{
+  auto alpha_stats = [](const std::string &vx, int steps, double &amax, double &amean) {
+    Lmp l;
+    hydro_scene(l, "gradient lesph recon yes av_switch gasoline2 av_alpha_max 2", "1.0");
+    l.cmds({"variable vxa atom " + vx, "velocity all set v_vxa 0 0", "run " + std::to_string(steps) + " post no",
+            "variable al atom d_alpha", "compute amax all reduce max v_al", "compute amean all reduce ave v_al", "run 0 post no"});
+    amax = l.eval("c_amax"), amean = l.eval("c_amean");
+  };
+  double amax, amean;
+  alpha_stats("0.0", 30, amax, amean);
+  std::printf("[ MEASURE  ] gasoline2, gas at rest: alpha max %.3e mean %.3e\n", amax, amean);
+  EXPECT_LT(amax, 0.05);
+  alpha_stats("0.3*sin(2*PI*y/10)", 30, amax, amean);    // a shear wave: div v = 0
+  std::printf("[ MEASURE  ] gasoline2, shear: alpha max %.3e mean %.3e\n", amax, amean);
+  EXPECT_LT(amax, 0.05);
+  alpha_stats("-0.8*sin(2*PI*x/10)", 10, amax, amean);    // converging towards x = 5 and 0
+  std::printf("[ MEASURE  ] gasoline2, converging: alpha max %.3e mean %.3e\n", amax, amean);
+  EXPECT_GT(amax, 0.5);
+  EXPECT_LE(amax, 2.0);
+}
 
 TEST(Hydro, UniformGasAtRestStaysAtRest)
 {
@@ -400,6 +460,14 @@ INSTANTIATE_TEST_SUITE_P(
                  "does not support run_style respa"},
         BadHydro{"courant", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro courant 0"},
                  "courant must be > 0"},
+        BadHydro{"av_switch", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro av_switch cullen"},
+                 "av_switch: unknown value 'cullen' (allowed: balsara, none, gasoline2)"},
+        BadHydro{"av_alpha_max", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro av_alpha_max 0"},
+                 "av_alpha_max must be > 0 and finite, is 0"},
+        BadHydro{"av_decay", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro av_decay -0.1"},
+                 "av_decay must be > 0 and finite, is -0.1"},
+        BadHydro{"gasoline2_before_fluid", {"pair_style hypdiff/hydro av_switch gasoline2"},
+                 "av_switch gasoline2: define fix hypdiff/fluid before the pair style"},
         BadHydro{"unknown_keyword", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro viscosity 1"},
                  "gamma, av_alpha, av_beta, balsara, recon, courant"},
         BadHydro{"static_hydro",

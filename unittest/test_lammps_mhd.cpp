@@ -1,10 +1,12 @@
-// Tests of pair_style hypdiff/hydro mhd yes inside a LAMMPS instance: momentum to round-off and
-// total (kinetic + thermal + magnetic + cleaning) energy to the time error, thermo energy
+// Tests of pair_style hypdiff/hydro mhd yes inside a LAMMPS instance: momentum to round-off,
+// the semi-discrete energy rate zero to round-off, total (kinetic + thermal + magnetic) energy to the time error, thermo energy
 // includes the magnetic energy, a uniform field in a gas at rest stays put, the evolved B drives
 // fix hypdiff/diffusion align field B, the fields are declared only where asked, bad inputs.
 #include "atom.h"
+#include "force.h"
 #include "lmp_fixture.h"
 #include "modify.h"
+#include "pair_hypdiff_hydro.h"
 
 #include <gtest/gtest.h>
 
@@ -45,20 +47,20 @@ void mhd_scene(Lmp &l, const std::string &pair_args, const std::string &fluid_ar
 struct MHDCase {
   const char *name, *pair_args;
   double energy_tol;
+  bool exact;    // mhd_energy exact: the error is the time integration's
 };
 class MHDConservation : public ::testing::TestWithParam<MHDCase> {};
 
-// Total energy is not conserved to the time error alone: the magnetic energy m B^2/(2 rho) uses
-// the kernel-sum density, whose rate differs from the GDSPH rate rho_i sum_j V_j v_ij.gbar_ij
-// the induction and Maxwell stress are consistent with (hypdiff_mhd.h; the hydro's u does not
-// involve rho, so the hydro alone conserves to the step error). The difference is a
-// truncation error of the scheme: nearly the same at every step size (measured over t = 3 at
-// courant 0.4 / 0.2: SPH -3.1e-4 / -2.9e-4, LESPH -1.46e-3 / -1.44e-3 in this strongly sheared,
-// beta ~ 2.5 scene; over t = 6 -6.6e-4 and -3.3e-3 at courant 0.4, 0.2 and 0.1 alike, while
-// without MHD the same runs conserve to 1.6e-5 / 1.3e-7 / 4e-7). The tolerances hold the
-// measured values with a margin; the step-independence is asserted below (the stronger
-// fast-speed resistivity adds a visible time error: -2.6e-4 / -2.1e-4).
-TEST_P(MHDConservation, MomentumToRoundOffEnergyToTruncationError)
+// Total energy sum m (v^2/2 + u + B^2/(2 rho)) with the kernel-sum rho. With mhd_energy exact (the
+// default) the pair terms conserve it (the semi-discrete rate vanishes to round-off: the test
+// SemiDiscreteEnergyRateVanishes below), so what is left is the time error, falling with the step
+// (measured over t = 3 at courant 0.4 / 0.2: gdsph -3.15e-5 / -1.02e-5, lesph -2.99e-5 / -9.8e-6,
+// lesph recon -2.28e-5 / -8.5e-6, sph fast resistivity -5.1e-5 / -1.5e-5, lesph clean no -2.98e-5 /
+// -9.8e-6). With mhd_energy gdsph (before issue 21) the magnetic energy followed the kernel-sum
+// density while the induction and the magnetic pressure work follow the GDSPH rate rho sum_j V_j
+// v_ij.gbar_ij: a truncation error the same at every step (SPH -3.1e-4 / -2.9e-4, LESPH
+// -1.46e-3 / -1.44e-3 in this strongly sheared, beta ~ 2.5 scene).
+TEST_P(MHDConservation, MomentumToRoundOffEnergyToTimeError)
 {
   // without the Borve correction (which is not momentum conserving, by design) and without the
   // cleaning damping (which removes energy, by design) every pair term is conservative
@@ -79,16 +81,21 @@ TEST_P(MHDConservation, MomentumToRoundOffEnergyToTruncationError)
   const double e_fine = energy_error("0.2", p_err);
   std::printf("%s: energy error %.3e (courant 0.4), %.3e (courant 0.2) over t = 3\n", c.name, e_coarse, e_fine);
   EXPECT_LT(std::fabs(e_coarse), c.energy_tol) << c.name;
-  // a truncation error of the operators, not of the time integration
-  EXPECT_NEAR(e_fine / e_coarse, 1.0, 0.25) << c.name;
+  if (c.exact)
+    // the time error of the KDK: halving the step cuts it (measured by 0.29 to 0.37)
+    EXPECT_LT(std::fabs(e_fine), 0.5 * std::fabs(e_coarse)) << c.name;
+  else
+    // a truncation error of the operators, not of the time integration
+    EXPECT_NEAR(e_fine / e_coarse, 1.0, 0.25) << c.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(MHD, MHDConservation,
-                         ::testing::Values(MHDCase{"gdsph", "gradient sph", 6e-4},
-                                           MHDCase{"lesph", "gradient lesph", 2.5e-3},
-                                           MHDCase{"lesph_recon", "gradient lesph recon yes", 2.5e-3},
-                                           MHDCase{"sph_fast_resistivity", "gradient sph resist_speed fast", 6e-4},
-                                           MHDCase{"lesph_no_clean", "gradient lesph clean no", 2.5e-3}),
+                         ::testing::Values(MHDCase{"gdsph", "gradient sph", 1e-4, true},
+                                           MHDCase{"lesph", "gradient lesph", 1e-4, true},
+                                           MHDCase{"lesph_recon", "gradient lesph recon yes", 1e-4, true},
+                                           MHDCase{"sph_fast_resistivity", "gradient sph resist_speed fast", 1e-4, true},
+                                           MHDCase{"lesph_no_clean", "gradient lesph clean no", 1e-4, true},
+                                           MHDCase{"lesph_energy_gdsph", "gradient lesph mhd_energy gdsph", 2.5e-3, false}),
                          [](const auto &info) { return std::string(info.param.name); });
 
 TEST(MHD, BorveCorrectionBreaksMomentumOnlyWithFieldDivergence)
@@ -273,6 +280,7 @@ TEST(MHD, BadInputs)
       {with_fluid, {"pair_style hypdiff/hydro mhd yes resist_alpha inf"}, "resist_alpha"},
       {with_fluid, {"pair_style hypdiff/hydro mhd yes resist_speed sound"}, "allowed: cross, fast"},
       {with_fluid, {"pair_style hypdiff/hydro mhd yes tensile sometimes"}, "tensile"},
+      {with_fluid, {"pair_style hypdiff/hydro mhd yes mhd_energy kernel"}, "mhd_energy: unknown value 'kernel' (allowed: exact, gdsph)"},
       {with_fluid, {"pair_style hypdiff/hydro mhd yes clean_sigma"}, "clean_sigma"},
       {with_fluid, {"pair_style hypdiff/hydro mhd yes bogus 1"}, "resist_speed"},
       // a d2_B of the wrong shape
@@ -289,4 +297,78 @@ TEST(MHD, BadInputs)
     const std::string msg = error_of(c.setup, c.cmds);
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.cmds.back() << " -> " << msg;
   }
+}
+
+
+namespace {
+// The semi-discrete rate of the total energy sum m (v^2/2 + u + B^2/(2 rho)) at the current state,
+// from the pair terms alone: sum v.f + m du/dt + (m/rho) B.dB/dt - m B^2/(2 rho^2) drho/dt, with
+// drho/dt of the kernel-sum density from a central difference of the positions along v (h solved
+// to htol 1e-14 so that rho(x) is smooth). Parts in out[0..3] (kinetic, thermal, magnetic-B, magnetic-rho).
+double energy_rate(Lmp &l, double out[4])
+{
+  auto *atom = l.lmp->atom;
+  auto *pair = dynamic_cast<LAMMPS_NS::PairHypDiffHydro *>(l.lmp->force->pair);
+  const int n = atom->nlocal;
+  int flag, cols;
+  const int irho = atom->find_custom("rho", flag, cols), iB = atom->find_custom("B", flag, cols);
+  l.cmd("run 0 post no");
+  std::vector<double> f(3 * n), dudt(n), dB(3 * n), rho(n), B(3 * n);
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) f[3 * i + d] = atom->f[i][d], dB[3 * i + d] = pair->dBdt[i][d];
+    for (int d = 0; d < 3; ++d) B[3 * i + d] = atom->darray[iB][i][d];
+    dudt[i] = pair->dudt_hydro[i], rho[i] = atom->dvector[irho][i];
+  }
+  const double eps = 1e-5;
+  std::vector<double> x0(3 * n), rp(n), rm(n);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) x0[3 * i + d] = atom->x[i][d];
+  for (int s : {1, -1}) {
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < 3; ++d) atom->x[i][d] = x0[3 * i + d] + s * eps * atom->v[i][d];
+    l.cmd("run 0 post no");
+    for (int i = 0; i < n; ++i) (s > 0 ? rp : rm)[i] = atom->dvector[irho][i];
+  }
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) atom->x[i][d] = x0[3 * i + d];
+  out[0] = out[1] = out[2] = out[3] = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double m = atom->mass[atom->type[i]];
+    double b2 = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      out[0] += atom->v[i][d] * f[3 * i + d];
+      out[2] += m / rho[i] * B[3 * i + d] * dB[3 * i + d];
+      b2 += B[3 * i + d] * B[3 * i + d];
+    }
+    out[1] += m * dudt[i];
+    out[3] -= m * b2 / (2.0 * rho[i] * rho[i]) * (rp[i] - rm[i]) / (2.0 * eps);
+  }
+  return out[0] + out[1] + out[2] + out[3];
+}
+}    // namespace
+
+TEST(MHD, SemiDiscreteEnergyRateVanishes)
+{
+  // the semi-discrete dE/dt of sum m (v^2/2 + u + B^2/(2 rho)) from the pair terms alone, at a
+  // state with random velocities and a non-uniform field: zero to the finite-difference error of
+  // d rho/dt (2e-11 of the magnetic energy's rate here) with mhd_energy exact, for SPH and LESPH, with viscosity and
+  // resistivity (both conservative); the Borve correction's work is what remains with tensile yes
+  // (not conservative, by design); mhd_energy gdsph leaves B^2/(2 rho^2) (drho^G/dt - drho/dt)
+  for (const char *grad : {"sph", "lesph"})
+    for (const char *mode : {"exact", "gdsph"})
+      for (const char *tens : {"no", "yes"}) {
+        Lmp l;
+        mhd_scene(l, std::string("gradient ") + grad + " recon yes clean no htol 1e-14 mhd_energy " + mode +
+                         " tensile " + tens);
+        l.cmds({"velocity all create 0.01 4928459 dist gaussian mom yes"});
+        double p[4];
+        const double r = energy_rate(l, p);
+        // against the magnetic energy's rate (the viscous heating is far larger and cancels exactly)
+        const double scale = std::fabs(p[2]) + std::fabs(p[3]);
+        std::printf("%s mhd_energy %s tensile %s: dE/dt = %.3e (kin %.4e th %.4e magB %.4e magrho %.4e), relative %.3e\n",
+                    grad, mode, tens, r, p[0], p[1], p[2], p[3], r / scale);
+        const bool exact = std::string(mode) == "exact" && std::string(tens) == "no";
+        if (exact) EXPECT_LT(std::fabs(r / scale), 1e-8) << grad;    // measured 2e-11
+        else EXPECT_GT(std::fabs(r / scale), 1e-3) << grad << " " << mode << " " << tens;    // measured >= 1.4e-3
+      }
 }

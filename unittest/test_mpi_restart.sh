@@ -73,6 +73,8 @@ ranks_and_restart hydro h 1e-10
 ranks_and_restart hydro_cond c 1e-10
 # pair_style hypdiff/hydro mhd yes: B and psi evolved by the fluid's registry, restored on restart
 ranks_and_restart mhd m 1e-10
+# av_switch gasoline2: the per-particle alpha and the last shock indicator restored on restart
+ranks_and_restart hydro_av a 1e-10
 # cutoff auto growing during a run (a blast): the growth happens, at the same steps on every
 # rank count (the neighbour machinery and the ghost cutoff are re-initialised on all ranks)
 for np in 1 2 4; do

@@ -38,7 +38,10 @@ inline double balsara_switch(double divv, double curlv, double c, double h)
 // ---- Gasoline2's time-dependent shock detector (Wadsley et al. 2017 after Cullen & Dehnen 2010;
 // physics.md §4.3c, as ChaNGa's CULLENALPHA implements it; pair_style hypdiff/hydro av_switch
 // gasoline2). Per particle, from the velocity-gradient tensor M (dv_a/dx_b) and grad P:
-//   n = grad P / |grad P|  (0 where grad P = 0),   D0 = n.M.n,
+//   n = grad P / (|grad P| + soft)  (soft = av_soft P/h; 0 where grad P = 0),   D0 = n.M.n,
+// the softening is ours: with soft = 0 the direction of a pressure gradient that is only glass
+// noise (|grad P| h/P ~ 1e-3) turns from step to step, and a pure shear flow gets D ~ |M| and
+// |dD/dt| large enough to raise alpha to 0.5 (10^3 glass, 64 neighbours; 0.02 with av_soft 0.05);
 //   D = 1.5 (D0 - div v / 3) where div v < 0, else D0          (the shock indicator)
 //   S = |sym M|_F                                              (the full strain, for the limiter)
 struct ShockIndicator {
@@ -46,10 +49,10 @@ struct ShockIndicator {
   double S = 0.0;    // Frobenius norm of the symmetric part of M
   double ratio() const { return S > 0.0 ? D / S : 0.0; }
 };
-inline ShockIndicator gasoline2_shock_indicator(const Mat3 &M, const Vec3 &gradP)
+inline ShockIndicator gasoline2_shock_indicator(const Mat3 &M, const Vec3 &gradP, double soft = 0.0)
 {
   ShockIndicator out;
-  const double gn = gradP.norm();
+  const double gn = gradP.norm() + soft;
   const Vec3 n = gn > 0.0 ? Vec3(gradP / gn) : Vec3::Zero();
   const double d0 = n.dot(M * n);
   const double divv = M.trace();

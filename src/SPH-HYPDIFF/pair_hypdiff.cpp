@@ -748,7 +748,11 @@ void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int 
     case 6: gradients_packed<6>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
     case 7: gradients_packed<7>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
     case 9: gradients_packed<9>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
-    default: gradients_packed<MAX_GRADIENT_COMPONENTS>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out);
+    case 10: gradients_packed<10>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
+    default:
+      // a record size without its instance would be read with the wrong stride
+      error->one(FLERR, "pair_style {}: gradient pass over {} components has no instance (internal error)",
+                 force->pair_style, ntot);
   }
   // unpacked to each field's own layout
   const int *mask = atom->mask;

@@ -58,8 +58,9 @@ void PairHypDiffHydro::settings(int narg, char **arg)
   // figures (hydrostatic, MTI) were measured with it; density number is the user's choice here
   density_number = false;
   gamma = 5.0 / 3.0, av_alpha = 1.0, av_beta = 2.0, balsara = true, recon = false, courant = 0.4;
+  av_switch = AVSwitch::BALSARA, av_alpha_max = 2.0, av_decay = 0.1, av_soft = 0.05;
   mhd = false, clean = true, clean_sigma = 1.0, resist_alpha = 1.0, resist_speed = ResistSpeed::CROSS;
-  tensile = true;
+  tensile = true, mhd_energy_exact = true;
   auto need = [&](int iarg, const char *kw) {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, std::string("pair_style hypdiff/hydro ") + kw, error);
   };
@@ -92,8 +93,28 @@ void PairHypDiffHydro::settings(int narg, char **arg)
         error->all(FLERR, "pair_style hypdiff/hydro av_beta must be >= 0 and finite, is {}", arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(kw, "balsara") == 0) {
+      // the older spelling of av_switch balsara | none
       need(iarg, kw);
-      balsara = utils::logical(FLERR, arg[iarg + 1], false, lmp);
+      av_switch = utils::logical(FLERR, arg[iarg + 1], false, lmp) ? AVSwitch::BALSARA : AVSwitch::NONE;
+      iarg += 2;
+    } else if (strcmp(kw, "av_switch") == 0) {
+      need(iarg, kw);
+      if (strcmp(arg[iarg + 1], "balsara") == 0) av_switch = AVSwitch::BALSARA;
+      else if (strcmp(arg[iarg + 1], "none") == 0) av_switch = AVSwitch::NONE;
+      else if (strcmp(arg[iarg + 1], "gasoline2") == 0) av_switch = AVSwitch::GASOLINE2;
+      else
+        error->all(FLERR, "pair_style hypdiff/hydro av_switch: unknown value '{}' (allowed: balsara, none, "
+                   "gasoline2)", arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(kw, "av_soft") == 0) {
+      av_soft = nonneg(iarg, kw);
+      iarg += 2;
+    } else if (strcmp(kw, "av_alpha_max") == 0 || strcmp(kw, "av_decay") == 0) {
+      need(iarg, kw);
+      const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(v > 0.0) || !std::isfinite(v))
+        error->all(FLERR, "pair_style hypdiff/hydro {} must be > 0 and finite, is {}", kw, arg[iarg + 1]);
+      (strcmp(kw, "av_decay") == 0 ? av_decay : av_alpha_max) = v;
       iarg += 2;
     } else if (strcmp(kw, "recon") == 0) {
       need(iarg, kw);
@@ -127,6 +148,14 @@ void PairHypDiffHydro::settings(int narg, char **arg)
         error->all(FLERR, "pair_style hypdiff/hydro resist_speed: unknown value '{}' (allowed: cross, fast)",
                    arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(kw, "mhd_energy") == 0) {
+      need(iarg, kw);
+      if (strcmp(arg[iarg + 1], "exact") == 0) mhd_energy_exact = true;
+      else if (strcmp(arg[iarg + 1], "gdsph") == 0) mhd_energy_exact = false;
+      else
+        error->all(FLERR, "pair_style hypdiff/hydro mhd_energy: unknown value '{}' (allowed: exact, gdsph)",
+                   arg[iarg + 1]);
+      iarg += 2;
     } else if (strcmp(kw, "tensile") == 0) {
       need(iarg, kw);
       tensile = utils::logical(FLERR, arg[iarg + 1], false, lmp);
@@ -135,7 +164,19 @@ void PairHypDiffHydro::settings(int narg, char **arg)
       parse_keyword(narg, arg, iarg);
   }
   finish_settings();
+  balsara = av_switch == AVSwitch::BALSARA;
   hmax = 0;    // re-issued with other fields (mhd): the per-atom arrays are re-created
+  if (av_switch == AVSwitch::GASOLINE2) {
+    // alpha and the last shock indicator travel with the atoms (restart, dump, ranks): fields of
+    // the fluid, declared now so that set, read_data or a restart find them
+    auto fluids = modify->get_fix_by_style("^hypdiff/fluid$");
+    if (fluids.empty())
+      error->all(FLERR, "pair_style hypdiff/hydro av_switch gasoline2: define fix hypdiff/fluid before the "
+                 "pair style (the fluid owns the per-particle viscosity d_alpha and d_shock)");
+    auto *fl = dynamic_cast<FixHypDiffFluid *>(fluids[0]);
+    fl->declare_field("alpha", 1);
+    fl->declare_field("shock", 1);
+  }
   if (mhd) {
     // the fields MHD evolves are declared now, before set, read_data or a restart needs them
     auto fluids = modify->get_fix_by_style("^hypdiff/fluid$");
@@ -163,6 +204,14 @@ void PairHypDiffHydro::init_style()
   // LESPH pair gradients need C_j of ghosts
   if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
   field_B = field_psi = -1;
+  field_alpha = field_shock = -1;
+  if (av_switch == AVSwitch::GASOLINE2) {
+    field_alpha = fluid->field_index("alpha");
+    field_shock = fluid->field_index("shock");
+    if (field_alpha < 0 || field_shock < 0)
+      error->all(FLERR, "pair_style hypdiff/hydro av_switch gasoline2: fix hypdiff/fluid {} has no field "
+                 "alpha (it was defined after the pair style: re-issue the pair_style command)", fluid->id);
+  }
   if (mhd) {
     field_B = fluid->field_index("B");
     field_psi = clean ? fluid->field_index("psi") : -1;
@@ -272,17 +321,23 @@ void PairHypDiffHydro::prepare_state()
 
 void PairHypDiffHydro::gradient_pass()
 {
-  const bool need_vgrad = balsara || recon || (mhd && clean);
+  const bool gasoline2 = av_switch == AVSwitch::GASOLINE2;
+  const bool need_vgrad = av_switch != AVSwitch::NONE || recon || (mhd && clean);
   const bool moments = correction_requested && folds_correction();
   if (!need_vgrad && !mhd && !moments) return;
   const bool lesph = gradient == Gradient::LESPH;
-  GradientField fields[3];
+  GradientField fields[4];
   int nf = 0;
   if (need_vgrad) fields[nf++] = {vstate[0], 3, vgrad[0], 10};
   if (mhd) fields[nf++] = {bstate[0], 3, bgrad[0], 9};
   if (moments) {
     xmoment.resize(static_cast<size_t>(atom->nlocal) * 9);
     fields[nf++] = {atom->x[0], 3, xmoment.data(), 9};
+  }
+  if (gasoline2) {
+    // the shock indicator's direction: grad P (P of local and ghost atoms is set by now)
+    pgrad.resize(static_cast<size_t>(atom->nlocal) * 3);
+    fields[nf++] = {pres.data(), 1, pgrad.data(), 3};
   }
   field_gradients(fields, nf, 0, lesph);
   if (moments) {
@@ -315,9 +370,95 @@ void PairHypDiffHydro::gradient_pass()
       }
     }
   }
+  if (mhd && mhd_energy_exact) {
+    rho_rate.resize(atom->nlocal);
+    for (int ii = 0; ii < list->inum; ++ii) rho_rate[list->ilist[ii]] = kernel_density_rate(list->ilist[ii]);
+  }
+  if (gasoline2) gasoline2_alpha_pass(h);
   if (need_vgrad || (mhd && recon)) {
     hydro_stage = STAGE_GRADIENTS;
     comm->forward_comm(this, comm_gradient_size());
+  }
+}
+
+/* ----------------------------------------------------------------------
+   d rho_i/dt of the kernel-sum density at the force pass's velocities, with the smoothing
+   length's own rate (hdef smooth: N_eff(h_i) = N held, so dh/dt = -(dN/dt at fixed h)/(dN/dh)):
+     d rho/dt = sum_j mu_j W'_ij v_ij.rhat_ij + (d rho/d h) dh/dt,   d W/d h = -(3 W + r W')/h,
+   mu_j = m_j (density mass) or m_i (density number). hdef count: h is piecewise constant in
+   the positions, dh/dt = 0.
+------------------------------------------------------------------------- */
+
+double PairHypDiffHydro::kernel_density_rate(int i) const
+{
+  const double hi = fluid->h()[i], H = 2.0 * hi;
+  const double mi = mass_of(i);
+  const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
+  double s_mu = 0.0, s_n = 0.0;    // sum mu_j W' v.rhat, sum W' v.rhat
+  const double w0 = kernel.w(0.0, hi);
+  double n_sum = f_self * w0, n_dh = -3.0 * f_self * w0 / hi;
+  double rho_dh = mi * n_dh;
+  for_each_in_own_support(i, [&](int j, const Vec3 &rij, double w_r) {
+    const double r = rij.norm();
+    const double vr = w_r * (vi - Vec3(vstate[j][0], vstate[j][1], vstate[j][2])).dot(rij);    // W' v_ij.rhat
+    const double mu = density_number ? mi : mass_of(j);
+    const double w = kernel.w(r, hi);
+    const double dwdh = -(3.0 * w + w_r * r * r) / hi;
+    s_mu += mu * vr, s_n += vr;
+    n_sum += w, n_dh += dwdh, rho_dh += mu * dwdh;
+  });
+  if (hdef != HDef::SMOOTH) return s_mu;
+  // N_eff = (4 pi/3) H^3 n(h): dN/dh = (4 pi/3) (6 H^2 n + H^3 dn/dh), dN/dt|_h = (4 pi/3) H^3 s_n
+  const double dhdt = -H * s_n / (6.0 * n_sum + H * n_dh);
+  return s_mu + rho_dh * dhdt;
+}
+
+/* ----------------------------------------------------------------------
+   av_switch gasoline2 (hypdiff_hydro.h): the shock indicator D and D/S of every atom, the
+   neighbours' weighted mean R of D/S (ghosts' values by a forward comm), the signal speed, and
+   alpha from D, the last evaluation's D (d_shock) and the time since (the step's dt; 0 in the
+   set-up evaluation of a run, which keeps alpha). alpha goes to d_alpha (value and predicted
+   value: the fluid only carries it) and to the pair loop's factor slot vgrad[i][9].
+------------------------------------------------------------------------- */
+
+void PairHypDiffHydro::gasoline2_alpha_pass(const double *h)
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  std::vector<double> Dval(nlocal);
+  shock_ratio.assign(nall, 0.0);
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const Mat3 M = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(vgrad[i]);
+    const Vec3 gP(pgrad[3 * i], pgrad[3 * i + 1], pgrad[3 * i + 2]);
+    const ShockIndicator si = gasoline2_shock_indicator(M, gP, av_soft * pres[i] / h[i]);
+    Dval[i] = si.D;
+    shock_ratio[i] = si.ratio();
+  }
+  hydro_stage = STAGE_SHOCK;
+  comm->forward_comm(this, 1);
+  double *alpha = fluid->field_values(field_alpha), *alpha_pred = fluid->field_predicted(field_alpha);
+  double *shock = fluid->field_values(field_shock), *shock_pred = fluid->field_predicted(field_shock);
+  // the time since the last force evaluation: the step's drift (none in a run's set-up)
+  const double dt = update->setupflag ? 0.0 : update->dt;
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const double mi = mass_of(i);
+    double rsum = mi * shock_ratio[i], wsum = mi;
+    double vsig = csnd[i];
+    const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
+    for_each_in_own_support(i, [&](int j, const Vec3 &rij, double) {
+      const double r = rij.norm();
+      const double w = mass_of(j) * gasoline2_limiter_weight(r, h[i]);
+      rsum += w * shock_ratio[j], wsum += w;
+      const double vr = (vi - Vec3(vstate[j][0], vstate[j][1], vstate[j][2])).dot(rij) / r;
+      vsig = std::max(vsig, 0.5 * (csnd[i] + csnd[j]) - std::min(vr, 0.0));
+    });
+    const double xi = gasoline2_limiter(rsum / wsum);
+    const double a = gasoline2_alpha(alpha[i], Dval[i], shock[i], dt, xi, h[i], vsig, av_alpha_max, av_decay);
+    alpha[i] = alpha_pred[i] = a;
+    shock[i] = shock_pred[i] = Dval[i];
+    vgrad[i][9] = a;
   }
 }
 
@@ -336,7 +477,9 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
   const double *rho = fluid->rho();
   double **x = atom->x;
   double **f = atom->f;
-  const bool use_grad = balsara || recon || (MHD && clean);
+  const bool use_grad = av_switch != AVSwitch::NONE || recon || (MHD && clean);
+  const bool scaled_step = av_switch == AVSwitch::GASOLINE2;    // the step sees the pair's own alpha
+  const bool energy_exact = MHD && mhd_energy_exact;
   const bool cleaning = MHD && clean;
   const bool resist = MHD && resist_alpha > 0.0;
   double dtmin = std::numeric_limits<double>::infinity();
@@ -413,10 +556,11 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
       }
       const double mu = av_mu(hbar, vr, rsq);
       const double cj = csnd[j];
-      double visc = 0.0;
+      double visc = 0.0, fbar = 1.0;
       if (mu < 0.0) {
         const double fj = use_grad ? vgrad[j][9] : 1.0;
-        visc = av_pi(mu, 0.5 * (ci + cj), 0.5 * (rhoi + rho[j]), av_alpha, av_beta, 0.5 * (fi + fj));
+        fbar = 0.5 * (fi + fj);
+        visc = av_pi(mu, 0.5 * (ci + cj), 0.5 * (rhoi + rho[j]), av_alpha, av_beta, fbar);
       }
       vmax = std::max(vmax, visc);    // overflow check (check_overflow)
       const double mj = mass_of(j);
@@ -429,6 +573,12 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
         const double Vj = vol[j];
         const MHDPairBoth m = mhd_pair_both(Vi, Vj, Bi, Bj, vij, gbar);
         fpair += m.f_i;
+        if (energy_exact) {
+          // -B^2/(2 rho^2) times the GDSPH density rate rho sum_j V_j v_ij.gbar, of both sides
+          const double vg = vij.dot(gbar);
+          du_i -= 0.5 * Bi.squaredNorm() * inv_rho[i] * Vj * vg;
+          dudt_hydro[j] -= 0.5 * Bj.squaredNorm() * inv_rho[j] * Vi * vg;
+        }
         Vec3 dB_j = m.dB_j;
         dB_i += m.dB_i;
         if (tensile) {
@@ -470,9 +620,14 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
       if (vflag_either)
         ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, fscale * fpair(0), fscale * fpair(1), fscale * fpair(2),
                      rij(0), rij(1), rij(2));
-      dtmin = std::min(dtmin, pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
+      dtmin = std::min(dtmin, scaled_step ? pair_courant_dt(courant, hbar, ci, cj, mu, fbar * av_alpha, fbar * av_beta)
+                                          : pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
     }
     f[i][0] += fscale * force_i(0), f[i][1] += fscale * force_i(1), f[i][2] += fscale * force_i(2);
+    if constexpr (MHD) {
+      // ... and +B^2/(2 rho^2) times the kernel-sum density's own rate
+      if (energy_exact) du_i += 0.5 * Bi.squaredNorm() * inv_rho[i] * inv_rho[i] * rho_rate[i];
+    }
     dudt_hydro[i] += du_i;
     // the pair's energy is the thermal energy m_i u_i (+ the magnetic m_i B_i^2/(2 rho_i)) of the
     // force pass's state (the predicted values of fix hypdiff/fluid integrate yes), so that
@@ -547,7 +702,6 @@ void PairHypDiffHydro::force_pass(int, int)
   // ev_init() ran in the engine's compute(): eflag_*/vflag_* and evflag are set
   grow_hydro();
   prepare_state();
-  gradient_pass();
 
   // P and the signal speed (c_s; the fast magnetosonic speed with MHD) once per atom, local and
   // ghost; the rates start at zero for all of them (ghost parts return by reverse comm)
@@ -574,6 +728,7 @@ void PairHypDiffHydro::force_pass(int, int)
       dBdt[i][0] = dBdt[i][1] = dBdt[i][2] = 0.0;
     }
   }
+  gradient_pass();
 
   bad_u_atom = 0;
   const bool lesph = gradient == Gradient::LESPH;
@@ -597,6 +752,10 @@ int PairHypDiffHydro::pack_forward_comm(int n, int *list_, double *buf, int pbc,
 {
   if (hydro_stage == STAGE_ENGINE) return PairHypDiff::pack_forward_comm(n, list_, buf, pbc, pbc_flags);
   int m = 0;
+  if (hydro_stage == STAGE_SHOCK) {
+    for (int k = 0; k < n; ++k) buf[m++] = shock_ratio[list_[k]];
+    return m;
+  }
   if (hydro_stage == STAGE_STATE) {
     for (int k = 0; k < n; ++k) {
       const int i = list_[k];
@@ -621,6 +780,10 @@ void PairHypDiffHydro::unpack_forward_comm(int n, int first, double *buf)
 {
   if (hydro_stage == STAGE_ENGINE) return PairHypDiff::unpack_forward_comm(n, first, buf);
   int m = 0;
+  if (hydro_stage == STAGE_SHOCK) {
+    for (int i = first; i < first + n; ++i) shock_ratio[i] = buf[m++];
+    return;
+  }
   if (hydro_stage == STAGE_STATE) {
     for (int i = first; i < first + n; ++i) {
       vstate[i][0] = buf[m++], vstate[i][1] = buf[m++], vstate[i][2] = buf[m++], ustate[i] = buf[m++];
@@ -661,5 +824,6 @@ void PairHypDiffHydro::unpack_reverse_comm(int n, int *list_, double *buf)
 
 double PairHypDiffHydro::memory_usage()
 {
-  return PairHypDiff::memory_usage() + static_cast<double>(hmax) * (mhd ? 35 : 15) * sizeof(double);
+  return PairHypDiff::memory_usage() + static_cast<double>(hmax) * (mhd ? 35 : 15) * sizeof(double) +
+      static_cast<double>(pgrad.capacity() + shock_ratio.capacity() + rho_rate.capacity()) * sizeof(double);
 }

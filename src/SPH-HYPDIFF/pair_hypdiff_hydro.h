@@ -1,6 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    SPH-HYPDIFF: pair_style hypdiff/hydro, GDSPH / LESPH hydrodynamics (hypdiff_hydro.h) on the
-   hypdiff engine: ideal gas, Monaghan viscosity with the Balsara switch, optionally with the
+   hypdiff engine: ideal gas, Monaghan viscosity with the Balsara switch, a constant coefficient
+   or Gasoline2's time-dependent shock detector (av_switch), optionally with the
    velocities reconstructed to the pair midpoint (CRKSPH van Leer limiter); with mhd yes, ideal
    SPMHD (hypdiff_mhd.h): Maxwell stress, induction, constrained divergence cleaning, artificial
    resistivity. See doc/pair_hypdiff_hydro.rst.
@@ -51,7 +52,15 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
 
   double gamma = 5.0 / 3.0;
   double av_alpha = 1.0, av_beta = 2.0;
-  bool balsara = true;
+  // the viscosity's switch: Balsara's factor, none (constant av_alpha, av_beta), or Gasoline2's
+  // shock detector (a per-particle alpha d_alpha in [0, av_alpha_max] multiplying av_alpha and
+  // av_beta, evolved from the shock indicator of the last force evaluation d_shock)
+  enum class AVSwitch { BALSARA, NONE, GASOLINE2 };
+  AVSwitch av_switch = AVSwitch::BALSARA;
+  bool balsara = true;             // av_switch balsara
+  double av_alpha_max = 2.0;       // gasoline2: the largest per-particle alpha
+  double av_decay = 0.1;           // gasoline2: decay on tau = h/(av_decay v_sig)
+  double av_soft = 0.05;           // gasoline2: n = grad P/(|grad P| + av_soft P/h) (no direction in noise)
   bool recon = false;
   double courant = 0.4;
   // ---- mhd yes (hypdiff_mhd.h); mu_0 = 1 ----
@@ -62,6 +71,12 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   enum class ResistSpeed { CROSS, FAST };
   ResistSpeed resist_speed = ResistSpeed::CROSS;    // v_sig,B = |v_ij x rhat| or the mean fast speed
   bool tensile = true;            // Borve correction with the beta factor
+  // mhd_energy exact: the energy sum m (v^2/2 + u + B^2/(2 rho)) with the kernel-sum rho is
+  // conserved by the pair terms (but for the Borve correction): the induction and the magnetic
+  // pressure work follow the GDSPH density rate rho sum_j V_j v_ij.gbar_ij, the magnetic energy
+  // the kernel-sum density's own rate; their difference B^2/(2 rho^2) (drho/dt - drho^G/dt) goes
+  // to u (issue 21). mhd_energy gdsph: without that term (as before)
+  bool mhd_energy_exact = true;
 
   // smallest pair Courant step of the last force evaluation (this rank; inf if none)
   double dt_courant_local = std::numeric_limits<double>::infinity();
@@ -77,8 +92,8 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   void add_neighbor_requests() override;
   const char *extra_keywords() const override
   {
-    return ", gamma, av_alpha, av_beta, balsara, recon, courant, mhd, clean, clean_sigma, resist_alpha, "
-           "resist_speed, tensile";
+    return ", gamma, av_alpha, av_beta, balsara, recon, courant, av_switch, av_alpha_max, av_decay, av_soft, mhd, "
+           "clean, clean_sigma, resist_alpha, resist_speed, tensile, mhd_energy";
   }
 
  private:
@@ -93,9 +108,15 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   double **bgrad = nullptr;     // M_B (9, row-major dB_a/dx_b) (mhd; local + ghost with recon)
   std::vector<double> pres, csnd;    // P and c_s (c_fast with MHD) of local + ghost atoms
   std::vector<double> vol, inv_rho, fbeta;    // MHD: m/rho, 1/rho, Borve f(beta) of local + ghost atoms
+  std::vector<double> rho_rate;      // MHD, mhd_energy exact: d rho/dt of the kernel sum (local atoms)
+  double kernel_density_rate(int i) const;
   std::vector<int> pair_j;           // the interacting neighbours of one atom (force pass)
   int field_B = -1, field_psi = -1;  // registry entries of fix hypdiff/fluid (mhd yes)
-  enum HydroStage { STAGE_ENGINE, STAGE_STATE, STAGE_GRADIENTS };
+  int field_alpha = -1, field_shock = -1;    // registry entries (av_switch gasoline2)
+  std::vector<double> pgrad;         // gasoline2: grad P of local atoms (3 per atom)
+  std::vector<double> shock_ratio;   // gasoline2: D/S of local + ghost atoms (the limiter's mean)
+  void gasoline2_alpha_pass(const double *h);
+  enum HydroStage { STAGE_ENGINE, STAGE_STATE, STAGE_GRADIENTS, STAGE_SHOCK };
   HydroStage hydro_stage = STAGE_ENGINE;
   int comm_state_size() const { return mhd ? (clean ? 8 : 7) : 4; }
   int comm_gradient_size() const { return (mhd && recon) ? 19 : 10; }
