@@ -18,6 +18,9 @@
      momentum  dv_i/dt  = -sum_j m_j (T_i + T_j).gbar_ij / (rho_i rho_j),
                T = (P + B^2/2) I - B B^T                         (total stress, with the hydro P)
      induction dB_i/dt  = -sum_j V_j [ v_ij (B_i.gbar_ij) - B_i (v_ij.gbar_ij) ]
+   In a run the magnetic energy m B^2/(2 rho) takes the kernel-sum rho, whose own rate is not the
+   GDSPH rate: pair_style hypdiff/hydro mhd_energy exact (the default) adds the difference
+   -B^2/(2 rho^2) (drho^G/dt - drho/dt) to du/dt (pair_hypdiff_hydro.cpp, kernel_density_rate).
    Divergence cleaning (Tricco & Price 2012, 2016), psit = psi/c_h evolved (Phantom):
      dB_i/dt    -= sum_j V_j (psi_i g_i + psi_j g_j)            (symmetric grad psi)
      dpsit_i/dt  = -c_h,i (div B)_i - psit_i sigma c_h,i / h_i - psit_i (div v)_i / 2
