@@ -58,10 +58,12 @@ val() { echo "$1" | tr ' ' '\n' | sed -n "s/^$2=//p"; }
   echo
   echo "Wall time (1 core each): LESPH + recon $(cat "$out/mti_lesph_recon.wall") s, SPH $(cat "$out/mti_sph.wall") s. Plot: mti_linear.png."
   echo
-  echo "Read with examples/mti/README.md (the linear test at nx 16, 32 and 48): at 16 particles per"
-  echo "wavelength neither scheme reaches the exact rate: LESPH + recon keeps the mode (it grows, slowly),"
-  echo "SPH kills it within 0.3 t_buoy (the paper's ordering), and the numerical damping at this resolution"
-  echo "is of the order of the growth rate itself; the rate converges towards the exact one with nx."
+  echo "Read with examples/mti/README.md (the linear test at nx 16 and 32, and its dissipation budget): at 16"
+  echo "particles per wavelength neither scheme reaches the exact rate. LESPH + recon keeps the mode and it"
+  echo "grows, slowly: the scheme's damping at this resolution is of the order of the growth rate itself (at"
+  echo "32 per wavelength it grows at 1.42-1.46 against 1.676). SPH does not grow at all: its projected"
+  echo "amplitude changes sign within 0.3 t_buoy and oscillates, because a sheared SPH particle arrangement"
+  echo "pushes back (the paper's ordering, for a reason beyond its viscosity)."
   echo
   echo "## Field-aligned diffusion around a ring (examples/ring, N = 32, LESPH + recon)"
   echo

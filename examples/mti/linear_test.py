@@ -35,6 +35,8 @@ def exact(seed, eps, conduction, hold, tend, n=160, eigen=None, nwave=1.0, kappa
     M, gr, off = me.build(st, n)
     if seed == "eigen":
         x0 = me.seed_from_fits(st, gr, off, eigen) * eps
+    elif seed == "full":
+        x0 = me.seed_full(st, gr, off, eps)
     else:
         x0 = me.seed_velocity(st, gr, off, eps)
     t = np.linspace(0.0, tend, int(round(tend / 0.005)) + 1)
@@ -77,7 +79,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("hist", nargs="+")
     ap.add_argument("--control", action="append", default=[], help="a history of the isotropic control")
-    ap.add_argument("--seed", choices=("eigen", "velocity"), default="eigen")
+    ap.add_argument("--seed", choices=("eigen", "velocity", "full"), default="eigen")
     ap.add_argument("--eigen", default=os.path.join(HERE, "eigen", "mode_nw1_kappa1e-3.lmp"))
     ap.add_argument("--eps", type=float, default=1e-3)
     ap.add_argument("--t1", type=float, default=0.2)
@@ -119,6 +121,14 @@ def main():
                    growth=g_run, growth_exact=g_ex, cpu=cpu)
         rows.append(row)
         rel = f" ({100 * row['rel_error']:+.0f} %)" if abs(re_) > 0.1 else ""
+        # a changes sign inside the window: the mode oscillates (SPH's sheared arrangement pushes
+        # back), a fitted rate of ln|a| means nothing; say so and keep the growth factor
+        m = (d[:, COL_T] >= t1) & (d[:, COL_T] <= t2)
+        row["oscillates"] = bool(np.any(d[m, COL_A] < 0) and np.any(d[m, COL_A] > 0))
+        if row["oscillates"]:
+            print(f"| {label} | {t1:.2f}-{t2:.2f} | oscillates (a changes sign) | {re_:+.3f} | — | {bm:+.3f} / {be_:+.3f} | {g_run:+.3f} / {g_ex:.3f} "
+                  f"| {bz_end:.3f} | {row['t_end']:.2f} | {cpu:.0f} |")
+            continue
         print(f"| {label} | {t1:.2f}-{t2:.2f} | {rm:+.3f} ({r2:.3f}) | {re_:+.3f} | {rm - re_:+.3f}{rel} | {bm:+.3f} / {be_:+.3f} | {g_run:+.3f} / {g_ex:.3f} "
               f"| {bz_end:.3f} | {row['t_end']:.2f} | {cpu:.0f} |")
     if args.json:
@@ -144,14 +154,19 @@ def main():
             ax[1].semilogy(te, np.abs(be), "k--" if not ctrl else "k:")
         ax[0].set_ylabel("|a| = |2<v_z sgn(z) sin kx>_band| / c_s0")
         ax[1].set_ylabel("|b| = |2<B_z sgn(z) cos kx>_band| / B0")
-        for a_ in ax:
-            a_.set_xlabel("t / t_buoy")
-        ax[0].legend(fontsize=7)
-        ax[0].set_title("v_z projection (rate = 2 sigma t_buoy over the shaded window)", fontsize=9)
-        ax[1].set_title("B_z projection", fontsize=9)
-        fig.tight_layout()
-        fig.savefig(args.png, dpi=110)
-        print(f"wrote {args.png}", file=sys.stderr)
+        finish_figure(fig, ax, ("v_z projection (rate = 2 sigma t_buoy over the shaded window)", "B_z projection"),
+                      args.png)
+
+
+def finish_figure(fig, ax, titles, png):
+    """Time axes, the legend on the first panel, a title per panel, and the PNG."""
+    for a_, title in zip(ax, titles):
+        a_.set_xlabel("t / t_buoy")
+        a_.set_title(title, fontsize=9)
+    ax[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    print(f"wrote {png}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -359,6 +359,18 @@ def seed_velocity(setup, gr, off, amp):
     return x
 
 
+def seed_full(setup, gr, off, amp):
+    """The paper's case 2 (in.mti -var seed full): the velocity seed plus drho/rho = -sigma v_z/g in
+    the band and dB_z = (k B0 amp c_s0/sigma) cos(kx) sgn(z) in the whole fluid, sigma = 1/t_buoy."""
+    x = seed_velocity(setup, gr, off, amp)
+    sigma = 1.0 / TBUOY
+    inner, outer = setup.zones(gr.zc)
+    band = ~(inner | outer)
+    x[off["R"]:off["R"] + gr.N] = np.where(band, -setup.rho(gr.zc) * sigma * amp * CS0 / setup.g, 0.0)
+    x[off["Z"]:off["Z"] + gr.N - 1] = setup.k * setup.B0 * amp * CS0 / sigma
+    return x
+
+
 def evolve(M, x0, times):
     """x(t) = exp(M t) x0 at the given times (dense eigen-decomposition; exact for the discrete
     system up to the conditioning of the eigenvectors, checked against a direct expm in selftest)."""
@@ -541,6 +553,8 @@ def cmd_ivp(args):
     M, gr, off = build(st, args.n)
     if args.seed == "velocity":
         x0 = seed_velocity(st, gr, off, args.amp)
+    elif args.seed == "full":
+        x0 = seed_full(st, gr, off, args.amp)
     elif args.seed == "eigen":
         s, v, g2, o2 = growing_mode(st, args.n)
         v = v.real
@@ -685,7 +699,7 @@ def main():
         p.add_argument("--kiso", type=float, default=0.0, help="isotropic diffusivity added everywhere")
         p.add_argument("--n", type=int, default=200, help="grid cells over the layer")
         if name == "ivp":
-            p.add_argument("--seed", default="velocity", help="velocity | eigen | a seed file")
+            p.add_argument("--seed", default="velocity", help="velocity | full | eigen | a seed file")
             p.add_argument("--amp", type=float, default=1e-2)
             p.add_argument("--tend", type=float, default=3.0)
             p.add_argument("--dt", type=float, default=0.01)
