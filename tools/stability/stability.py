@@ -29,7 +29,12 @@ EXT_TOL = 1e-3        # new extrema, fraction of the initial range, pure-diffusi
 EXT_TOL_ROUGH = 1e-2  # the same for discontinuous / grid-scale data (stated per case)
 E_TOL = 1e-12         # |E - E0| / E0, E = sum m u (the scheme is conservative in every case)
 FAIL_GROWTH = 0.1     # expected failures: detected when an extremum moves > 10 % of the range
-TIMEOUT = 240         # seconds per case: beyond that the case is recorded as a hang
+TIMEOUT = 240         # seconds per case: beyond that the case is recorded as a hang (--timeout)
+
+
+def set_timeout(seconds):
+    global TIMEOUT
+    TIMEOUT = seconds
 
 # ---------------------------------------------------------------- LAMMPS input pieces
 
@@ -676,7 +681,10 @@ def main():
     ap.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp"))
     ap.add_argument("--only", default="", help="comma-separated case-name prefixes")
     ap.add_argument("--skip-long", action="store_true", help="leave out the 1e5-step run (ctest)")
+    ap.add_argument("--timeout", type=float, default=TIMEOUT,
+                    help="seconds per case before it counts as a hang (240; more on a loaded machine)")
     a = ap.parse_args()
+    set_timeout(a.timeout)
     lmp = os.path.abspath(a.lmp)
     os.makedirs(OUT, exist_ok=True)
     cases = CASES
