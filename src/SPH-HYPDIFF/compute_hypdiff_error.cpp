@@ -9,6 +9,7 @@
 #include "domain.h"
 #include "error.h"
 #include "hypdiff_exact.h"
+#include "hypdiff_keywords.h"
 #include "hypdiff_lmp_util.h"
 #include "memory.h"
 #include "update.h"
@@ -19,95 +20,55 @@
 using namespace LAMMPS_NS;
 using namespace HypDiff;
 
-static constexpr const char *KEYWORDS_COMMON = "kappa, tau, model, t0";
-static constexpr const char *KEYWORDS_SLAB = "uL, uR, x0, axis";
-static constexpr const char *KEYWORDS_RING = "ubg, uhot, r1, r2, dphi, phi0, center, images";
-static constexpr const char *KEYWORDS_PULSE = "u0, A, sigma0, center, axis";
-
 ComputeHypDiffError::ComputeHypDiffError(LAMMPS *lmp, int narg, char **arg) : Compute(lmp, narg, arg)
 {
   if (narg < 5) utils::missing_cmd_args(FLERR, "compute hypdiff/error", error);
-  field_name = utils::strmatch(arg[3], "^d_") ? arg[3] + 2 : arg[3];
+  using namespace HypDiffKeywords;
+  field_name = HypDiffKeywords::field_name(arg[3], "d_");
   if (strcmp(arg[4], "slab") == 0) problem = Problem::SLAB;
   else if (strcmp(arg[4], "ring") == 0) problem = Problem::RING;
   else if (strcmp(arg[4], "pulse") == 0) problem = Problem::PULSE;
   else error->all(FLERR, "compute hypdiff/error: unknown problem '{}' (allowed: slab, ring, pulse)", arg[4]);
   if (problem == Problem::PULSE) axis = 0;
 
-  auto num = [&](int iarg) {
-    if (iarg + 1 >= narg) utils::missing_cmd_args(FLERR, std::string("compute hypdiff/error ") + arg[iarg], error);
-    return utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-  };
-  auto parse_axis = [&](int iarg) {
-    if (iarg + 1 >= narg) utils::missing_cmd_args(FLERR, "compute hypdiff/error axis", error);
-    const char *a = arg[iarg + 1];
-    if (strcmp(a, "x") == 0) return 0;
-    if (strcmp(a, "y") == 0) return 1;
-    if (strcmp(a, "z") == 0) return 2;
-    error->all(FLERR, "compute hypdiff/error axis: unknown value '{}' (allowed: x, y, z)", a);
-    return 0;
-  };
-  int iarg = 5;
-  while (iarg < narg) {
-    const std::string kw = arg[iarg];
-    bool ok = true;
-    if (kw == "kappa") kappa = num(iarg), iarg += 2;
-    else if (kw == "tau") tau = num(iarg), iarg += 2;
-    else if (kw == "t0") t0 = num(iarg), iarg += 2;
-    else if (kw == "model") {
-      if (iarg + 1 >= narg) utils::missing_cmd_args(FLERR, "compute hypdiff/error model", error);
-      if (strcmp(arg[iarg + 1], "hyperbolic") == 0) parabolic = false;
-      else if (strcmp(arg[iarg + 1], "parabolic") == 0) parabolic = true;
-      else error->all(FLERR, "compute hypdiff/error model: unknown value '{}' (allowed: hyperbolic, parabolic)", arg[iarg + 1]);
-      iarg += 2;
-    } else if (problem == Problem::SLAB) {
-      if (kw == "uL") uL = num(iarg), iarg += 2;
-      else if (kw == "uR") uR = num(iarg), iarg += 2;
-      else if (kw == "x0") x0 = num(iarg), iarg += 2;
-      else if (kw == "axis") axis = parse_axis(iarg), iarg += 2;
-      else ok = false;
-    } else if (problem == Problem::RING) {
-      if (kw == "ubg") u_bg = num(iarg), iarg += 2;
-      else if (kw == "uhot") u_hot = num(iarg), iarg += 2;
-      else if (kw == "r1") r1 = num(iarg), iarg += 2;
-      else if (kw == "r2") r2 = num(iarg), iarg += 2;
-      else if (kw == "dphi") dphi = num(iarg), iarg += 2;
-      else if (kw == "phi0") phi0 = num(iarg), iarg += 2;
-      else if (kw == "images") {
-        // each image is one more term per atom and step: a few suffice (the patch spreads over
-        // 2 pi sqrt(kappa t)/r per image); a huge count would hang the run
-        const double v = num(iarg);
-        if (!(v >= 0.0 && v <= 1000.0) || v != std::floor(v))
-          error->all(FLERR, "compute hypdiff/error ring images must be an integer from 0 to 1000 (got {})",
-                     arg[iarg + 1]);
-        images = static_cast<int>(v), iarg += 2;
-      }
-      else if (kw == "center") {
-        if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "compute hypdiff/error center", error);
-        cx = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-        cy = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-        iarg += 3;
-      } else ok = false;
-    } else {
-      if (kw == "u0") u0 = num(iarg), iarg += 2;
-      else if (kw == "A") amp = num(iarg), iarg += 2;
-      else if (kw == "sigma0") sigma0 = num(iarg), iarg += 2;
-      else if (kw == "axis") axis = parse_axis(iarg), iarg += 2;
-      else if (kw == "center") {
-        if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, "compute hypdiff/error center", error);
-        for (int d = 0; d < 3; ++d) center[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
-        iarg += 4;
-      } else ok = false;
-    }
-    if (!ok)
-      error->all(FLERR, "compute hypdiff/error {}: unknown keyword '{}' (allowed: {}, {})", arg[4], kw,
-                 KEYWORDS_COMMON,
-                 problem == Problem::SLAB ? KEYWORDS_SLAB : (problem == Problem::RING ? KEYWORDS_RING : KEYWORDS_PULSE));
+  const Range any = {-INFINITY, INFINITY, true, true};
+  Parser p(lmp, std::string("compute hypdiff/error ") + arg[4], narg, arg, 5);
+  while (p.more()) {
+    // the keywords of every problem, then the problem's own
+    if (p.is("kappa_par")) kappa = p.number(at_least(0.0));
+    else if (p.is("tau")) tau = p.number(at_least(0.0));
+    else if (p.is("t0")) t0 = p.number(any);
+    else if (p.is("mode")) parabolic = p.choice() == 1;
+    else if (problem == Problem::SLAB && p.is("uL")) uL = p.number(any);
+    else if (problem == Problem::SLAB && p.is("uR")) uR = p.number(any);
+    else if (problem == Problem::SLAB && p.is("x0")) x0 = p.number(any);
+    else if (problem != Problem::RING && p.is("axis")) axis = p.choice();
+    else if (problem == Problem::RING && p.is("ubg")) u_bg = p.number(any);
+    else if (problem == Problem::RING && p.is("uhot")) u_hot = p.number(any);
+    else if (problem == Problem::RING && p.is("r1")) r1 = p.number(any);
+    else if (problem == Problem::RING && p.is("r2")) r2 = p.number(any);
+    else if (problem == Problem::RING && p.is("dphi")) dphi = p.number(any);
+    else if (problem == Problem::RING && p.is("phi0")) phi0 = p.number(any);
+    // each image is one more term per atom and step: a few suffice (the patch spreads over
+    // 2 pi sqrt(kappa t)/r per image); a huge count would hang the run
+    else if (problem == Problem::RING && p.is("images")) images = p.integer(0, 1000);
+    else if (problem == Problem::RING && p.is("center")) {
+      cx = utils::numeric(FLERR, p.value(1), false, lmp);
+      cy = utils::numeric(FLERR, p.value(2), false, lmp);
+      p.skip(2);
+    } else if (problem == Problem::PULSE && p.is("u0")) u0 = p.number(any);
+    else if (problem == Problem::PULSE && p.is("A")) amp = p.number(any);
+    else if (problem == Problem::PULSE && p.is("sigma0")) sigma0 = p.number(any);
+    else if (problem == Problem::PULSE && p.is("center")) {
+      for (int d = 0; d < 3; ++d) center[d] = utils::numeric(FLERR, p.value(1 + d), false, lmp);
+      p.skip(3);
+    } else
+      p.unknown();
   }
-  if (!(kappa >= 0.0)) error->all(FLERR, "compute hypdiff/error: keyword kappa is required and must be >= 0");
+  if (!(kappa >= 0.0)) error->all(FLERR, "compute hypdiff/error: keyword kappa_par is required and must be >= 0");
   if (!(tau >= 0.0)) error->all(FLERR, "compute hypdiff/error tau must be >= 0");
   if (!parabolic && !(tau > 0.0))
-    error->all(FLERR, "compute hypdiff/error: model hyperbolic needs tau > 0 (or use model parabolic)");
+    error->all(FLERR, "compute hypdiff/error: mode hyperbolic needs tau > 0 (or use mode parabolic)");
   if (problem == Problem::RING && !(0.0 <= r1 && r1 < r2 && dphi > 0.0 && images >= 0))
     error->all(FLERR, "compute hypdiff/error ring needs 0 <= r1 < r2, dphi > 0, images >= 0");
   if (problem == Problem::PULSE && !(sigma0 > 0.0))

@@ -1,8 +1,8 @@
 /* ----------------------------------------------------------------------
    SPH-HYPDIFF: compute hypdiff/gradient (see doc/compute_hypdiff_gradient.rst).
 
-     compute ID group hypdiff/gradient d_NAME [operator pair|sph|lesph]   -> gx gy gz
-     compute ID group hypdiff/gradient v      [operator pair|sph|lesph]   -> div curlx curly curlz
+     compute ID group hypdiff/gradient NAME|d_NAME [gradient sph|lesph]   -> gx gy gz
+     compute ID group hypdiff/gradient v      [gradient sph|lesph]     -> div curlx curly curlz
 ------------------------------------------------------------------------- */
 
 #include "compute_hypdiff_gradient.h"
@@ -10,6 +10,8 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "force.h"
+#include "hypdiff_keywords.h"
 #include "hypdiff_lmp_util.h"
 #include "memory.h"
 #include "pair_hypdiff.h"
@@ -24,27 +26,14 @@ ComputeHypDiffGradient::ComputeHypDiffGradient(LAMMPS *lmp, int narg, char **arg
     Compute(lmp, narg, arg)
 {
   if (narg < 4) utils::missing_cmd_args(FLERR, "compute hypdiff/gradient", error);
-  if (strcmp(arg[3], "v") == 0) {
-    velocity = true;
-  } else if (utils::strmatch(arg[3], "^d_")) {
-    name = arg[3] + 2;
-  } else {
-    error->all(FLERR, "compute hypdiff/gradient field must be 'v' or a custom property 'd_NAME', "
-               "got '{}'", arg[3]);
-  }
-  int iarg = 4;
-  while (iarg < narg) {
-    if (strcmp(arg[iarg], "operator") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute hypdiff/gradient operator", error);
-      const std::string o = arg[iarg + 1];
-      if (o == "pair") op = Op::PAIR;
-      else if (o == "sph") op = Op::SPH;
-      else if (o == "lesph") op = Op::LESPH;
-      else
-        error->all(FLERR, "compute hypdiff/gradient operator must be pair, sph or lesph, got '{}'", o);
-      iarg += 2;
-    } else
-      error->all(FLERR, "Unknown compute hypdiff/gradient keyword '{}' (allowed: operator)", arg[iarg]);
+  // the field: v (the velocities) or a custom vector written NAME or d_NAME, as in every style
+  if (strcmp(arg[3], "v") == 0) velocity = true;
+  else name = HypDiffKeywords::field_name(arg[3], "d_");
+  HypDiffKeywords::Parser p(lmp, "compute hypdiff/gradient", narg, arg, 4);
+  while (p.more()) {
+    // gradient: the operator, with the values of the pair styles' keyword; without it, theirs
+    if (p.is("gradient")) op = p.choice() == 0 ? Op::SPH : Op::LESPH;
+    else p.unknown();
   }
   peratom_flag = 1;
   size_peratom_cols = velocity ? 4 : 3;
@@ -68,8 +57,8 @@ void ComputeHypDiffGradient::init()
       error->all(FLERR, "compute hypdiff/gradient: d_{} is not a custom per-atom double vector", name);
   }
   if (op == Op::LESPH && pair->gradient != PairHypDiff::Gradient::LESPH)
-    error->all(FLERR, "compute hypdiff/gradient operator lesph needs pair_style hypdiff gradient "
-               "lesph (the correction matrices are computed there)");
+    error->all(FLERR, "compute hypdiff/gradient gradient lesph needs pair_style {} gradient lesph (the "
+               "correction matrices are computed there)", force->pair_style);
 }
 
 void ComputeHypDiffGradient::compute_peratom()

@@ -29,7 +29,7 @@ class ComputeHypDiffGradient : public Compute {
   double memory_usage() override;
 
  private:
-  enum class Op { PAIR, SPH, LESPH };
+  enum class Op { PAIR, SPH, LESPH };    // PAIR: the pair style's gradient (keyword left out)
   Op op = Op::PAIR;
   bool velocity = false;    // field 'v': div v, curl v
   std::string name;         // custom property name (without d_)

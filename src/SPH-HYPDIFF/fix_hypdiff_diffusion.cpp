@@ -4,6 +4,8 @@
 
 #include "fix_hypdiff_diffusion.h"
 
+#include "hypdiff_keywords.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
@@ -31,11 +33,6 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 using namespace HypDiff;
 
-static constexpr const char *KEYWORDS =
-    "field, kappa_par, kappa_perp, tau, speed, mode, align, bzero, bmin, every, recon, "
-    "recon_gradient, dtensor, volume, pair_density, divergence, diss_gradient, alpha, beta, vdiss, "
-    "diss_aligned, diss_select, gamma, epsilon, courant, courant_parabolic, dtreset, sts, sts_max, pairs";
-
 /* ---------------------------------------------------------------------- */
 
 FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
@@ -50,197 +47,116 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
   comm_reverse = 7;
   bfield_name = "B";
 
-  auto need = [&](int iarg, int n, const char *kw) {
-    if (iarg + n > narg) utils::missing_cmd_args(FLERR, std::string("fix hypdiff/diffusion ") + kw, error);
-  };
-  auto choice = [&](const char *kw, const char *val, std::initializer_list<const char *> allowed) {
-    int k = 0;
-    for (const char *a : allowed) {
-      if (strcmp(val, a) == 0) return k;
-      ++k;
-    }
-    std::string list;
-    for (const char *a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-    error->all(FLERR, "fix hypdiff/diffusion {}: unknown value '{}' (allowed: {})", kw, val, list);
-    return -1;
-  };
-
-  // a number keyword: value > bound (strict) or >= bound, with the message naming the keyword
-  auto number = [&](int iarg, const char *kw, double bound, bool strict) {
-    need(iarg, 2, kw);
-    const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (strict ? !(v > bound) : !(v >= bound))
-      error->all(FLERR, "fix hypdiff/diffusion {} must be {} {}", kw, strict ? ">" : ">=", bound);
-    return v;
-  };
-  int iarg = 3;
-  while (iarg < narg) {
-    const char *kw = arg[iarg];
-    if (strcmp(kw, "field") == 0) {
-      need(iarg, 2, kw);
-      field_name = utils::strmatch(arg[iarg + 1], "^d_") ? arg[iarg + 1] + 2 : arg[iarg + 1];
+  using namespace HypDiffKeywords;
+  Parser p(lmp, "fix hypdiff/diffusion", narg, arg, 3);
+  while (p.more()) {
+    const char *kw = p.key();
+    if (p.is("field")) {
+      const char *given = p.value(1);
+      field_name = p.field("d_");
       // the engine's own fields (recomputed from the positions every step) and the fluid's KDK
       // copies of u cannot be diffused
       for (const char *own : {"rho", "h", "upred", "ulast"})
         if (field_name == own)
           error->all(FLERR, "fix hypdiff/diffusion field {}: d_{} is {}, not a diffusible field (diffuse "
-                     "u or a field of your own: fix property/atom d_NAME ghost yes)", arg[iarg + 1], own,
+                     "u or a field of your own: fix property/atom d_NAME ghost yes)", given, own,
                      field_name == "rho" ? "the density computed by pair hypdiff"
                      : field_name == "h" ? "the smoothing length computed by pair hypdiff"
                                          : "a copy of u kept by fix hypdiff/fluid's integrator");
-      iarg += 2;
-    } else if (strcmp(kw, "kappa_par") == 0) {
-      need(iarg, 2, kw);
-      parse_param(kpar_p, arg[iarg + 1], kw);
-      iarg += 2;
-    } else if (strcmp(kw, "kappa_perp") == 0) {
-      need(iarg, 2, kw);
-      parse_param(kperp_p, arg[iarg + 1], kw);
-      iarg += 2;
-    } else if (strcmp(kw, "tau") == 0) {
-      need(iarg, 2, kw);
-      parse_param(tau_p, arg[iarg + 1], kw);
-      iarg += 2;
-    } else if (strcmp(kw, "speed") == 0) {
-      need(iarg, 2, kw);
-      if (strcmp(arg[iarg + 1], "sound") == 0) {
+    } else if (p.is("kappa_par")) {
+      parse_param(kpar_p, p.value(1), kw);
+      p.skip(1);
+    } else if (p.is("kappa_perp")) {
+      parse_param(kperp_p, p.value(1), kw);
+      p.skip(1);
+    } else if (p.is("tau")) {
+      parse_param(tau_p, p.value(1), kw);
+      p.skip(1);
+    } else if (p.is("speed")) {
+      if (strcmp(p.value(1), "sound") == 0) {
         // the signal speed of the gas (Owens' ChaNGa choice, physics.md §4.3b): v_i = f c_s,i,
         // tau_i = kappa_i / v_i^2, so the diffusion never shortens the hydro's Courant step
-        need(iarg, 3, "speed sound");
         speed_p.given = speed_p.sound = true;
-        speed_p.value = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-        if (!(speed_p.value > 0.0) || !std::isfinite(speed_p.value))
-          error->all(FLERR, "fix hypdiff/diffusion speed sound: the factor must be finite and > 0 (got {})",
-                     arg[iarg + 2]);
-        iarg += 3;
+        speed_p.value = utils::numeric(FLERR, p.value(2), false, lmp);
+        p.check("speed sound", p.value(2), speed_p.value, above(0.0));
+        p.skip(2);
       } else {
-        parse_param(speed_p, arg[iarg + 1], kw);
-        iarg += 2;
+        parse_param(speed_p, p.value(1), kw);
+        p.skip(1);
       }
-    } else if (strcmp(kw, "mode") == 0) {
-      need(iarg, 2, kw);
-      mode = choice(kw, arg[iarg + 1], {"hyperbolic", "parabolic"}) == 0 ? Mode::HYPERBOLIC
-                                                                          : Mode::PARABOLIC;
-      iarg += 2;
-    } else if (strcmp(kw, "align") == 0) {
-      need(iarg, 2, kw);
-      const int c = choice(kw, arg[iarg + 1], {"field", "fixed", "isotropic"});
-      if (c == 0) {
-        need(iarg, 3, "align field");
+    } else if (p.is("mode")) {
+      mode = p.choice() == 0 ? Mode::HYPERBOLIC : Mode::PARABOLIC;
+    } else if (p.is("align")) {
+      if (strcmp(p.value(1), "field") == 0) {
         align = Align::FIELD;
-        bfield_name = utils::strmatch(arg[iarg + 2], "^d2_") ? arg[iarg + 2] + 3 : arg[iarg + 2];
-        iarg += 3;
-      } else if (c == 1) {
-        need(iarg, 5, "align fixed");
+        bfield_name = HypDiffKeywords::field_name(p.value(2), "d2_");
+        p.skip(2);
+      } else if (strcmp(p.value(1), "fixed") == 0) {
         align = Align::FIXED;
-        for (int d = 0; d < 3; ++d) fixed_dir(d) = utils::numeric(FLERR, arg[iarg + 2 + d], false, lmp);
+        for (int d = 0; d < 3; ++d) fixed_dir(d) = utils::numeric(FLERR, p.value(2 + d), false, lmp);
         if (!(fixed_dir.norm() > 0.0))
           error->all(FLERR, "fix hypdiff/diffusion align fixed: the direction must be non-zero");
         fixed_dir.normalize();
-        iarg += 5;
+        p.skip(4);
       } else {
+        p.choice();    // isotropic, or the error naming the allowed values
         align = Align::ISOTROPIC;
-        iarg += 2;
       }
-    } else if (strcmp(kw, "bzero") == 0) {
-      need(iarg, 2, kw);
-      zero_rule = choice(kw, arg[iarg + 1], {"none", "isotropic"}) == 0 ? ZeroFieldRule::NONE
-                                                                        : ZeroFieldRule::ISOTROPIC;
-      iarg += 2;
-    } else if (strcmp(kw, "bmin") == 0) {
-      bmin = number(iarg, kw, 0.0, false);
-      iarg += 2;
-    } else if (strcmp(kw, "every") == 0) {
-      need(iarg, 2, kw);
-      every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (every < 1) error->all(FLERR, "fix hypdiff/diffusion every must be >= 1");
-      iarg += 2;
-    } else if (strcmp(kw, "recon") == 0) {
-      need(iarg, 2, kw);
-      recon = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
-    } else if (strcmp(kw, "recon_gradient") == 0) {
-      need(iarg, 2, kw);
-      recon_lesph = choice(kw, arg[iarg + 1], {"lesph", "sph"}) == 0;
-      iarg += 2;
-    } else if (strcmp(kw, "dtensor") == 0) {
-      need(iarg, 2, kw);
-      const int c = choice(kw, arg[iarg + 1], {"pair", "mean", "own"});
-      pair_tensor = c == 0 ? PairTensorRule::HARMONIC
-                           : (c == 1 ? PairTensorRule::MEAN : PairTensorRule::OWN);
-      iarg += 2;
-    } else if (strcmp(kw, "volume") == 0) {
-      need(iarg, 2, kw);
-      volume_j = choice(kw, arg[iarg + 1], {"rhoj", "rhoi"}) == 0;
-      iarg += 2;
-    } else if (strcmp(kw, "pairs") == 0) {
-      need(iarg, 2, kw);
-      const int c = choice(kw, arg[iarg + 1], {"auto", "full", "compact", "shared"});
+    } else if (p.is("bzero")) {
+      zero_rule = p.choice() == 0 ? ZeroFieldRule::NONE : ZeroFieldRule::ISOTROPIC;
+    } else if (p.is("bmin")) {
+      bmin = p.number(at_least(0.0));
+    } else if (p.is("every")) {
+      every = p.integer(1, std::numeric_limits<int>::max());
+    } else if (p.is("recon")) {
+      recon = p.logical();
+    } else if (p.is("recon_gradient")) {
+      recon_lesph = p.choice() == 1;
+    } else if (p.is("dtensor")) {
+      const int c = p.choice();
+      pair_tensor = c == 0 ? PairTensorRule::HARMONIC : (c == 1 ? PairTensorRule::MEAN : PairTensorRule::OWN);
+    } else if (p.is("volume")) {
+      volume_j = p.choice() == 0;
+    } else if (p.is("pairs")) {
+      const int c = p.choice();
       pair_store = c == 0 ? PairStore::AUTO
           : c == 1        ? PairStore::FULL
           : c == 2        ? PairStore::COMPACT
                           : PairStore::SHARED;
-      iarg += 2;
-    } else if (strcmp(kw, "pair_density") == 0) {
-      need(iarg, 2, kw);
-      harmonic_density = choice(kw, arg[iarg + 1], {"harmonic", "own"}) == 0;
-      iarg += 2;
-    } else if (strcmp(kw, "divergence") == 0) {
-      need(iarg, 2, kw);
-      divergence_sum = choice(kw, arg[iarg + 1], {"sum", "conjugate"}) == 0;
-      iarg += 2;
-    } else if (strcmp(kw, "diss_gradient") == 0) {
-      need(iarg, 2, kw);
-      diss_kernel = choice(kw, arg[iarg + 1], {"kernel", "pair"}) == 0;
-      iarg += 2;
-    } else if (strcmp(kw, "alpha") == 0) {
-      alpha = number(iarg, kw, 0.0, false);
-      iarg += 2;
-    } else if (strcmp(kw, "beta") == 0) {
-      beta = number(iarg, kw, 0.0, false);
-      iarg += 2;
-    } else if (strcmp(kw, "vdiss") == 0) {
-      need(iarg, 2, kw);
-      const int c = choice(kw, arg[iarg + 1], {"min", "sound", "signal", "kappa"});
+    } else if (p.is("pair_density")) {
+      harmonic_density = p.choice() == 0;
+    } else if (p.is("divergence")) {
+      divergence_sum = p.choice() == 0;
+    } else if (p.is("diss_gradient")) {
+      diss_kernel = p.choice() == 0;
+    } else if (p.is("diss_alpha")) {
+      alpha = p.number(at_least(0.0));
+    } else if (p.is("diss_beta")) {
+      beta = p.number(at_least(0.0));
+    } else if (p.is("vdiss")) {
+      const int c = p.choice();
       speed_rule = c == 0 ? SpeedRule::MIN : (c == 1 ? SpeedRule::SOUND : (c == 2 ? SpeedRule::SIGNAL : SpeedRule::KAPPA));
-      iarg += 2;
-    } else if (strcmp(kw, "diss_select") == 0) {
-      need(iarg, 2, kw);
-      diss_extrema = choice(kw, arg[iarg + 1], {"all", "extrema"}) == 1;
-      iarg += 2;
-    } else if (strcmp(kw, "diss_aligned") == 0) {
-      need(iarg, 2, kw);
-      diss_aligned = choice(kw, arg[iarg + 1], {"no", "yes"}) == 1;
-      iarg += 2;
-    } else if (strcmp(kw, "gamma") == 0) {
-      gamma = number(iarg, kw, 1.0, true);
+    } else if (p.is("diss_select")) {
+      diss_extrema = p.choice() == 1;
+    } else if (p.is("diss_aligned")) {
+      diss_aligned = p.logical();
+    } else if (p.is("gamma")) {
+      gamma = p.number(above(1.0));
       gamma_given = true;
-      iarg += 2;
-    } else if (strcmp(kw, "epsilon") == 0) {
-      epsilon = number(iarg, kw, 0.0, true);
-      iarg += 2;
-    } else if (strcmp(kw, "courant") == 0) {
-      courant = number(iarg, kw, 0.0, true);
-      iarg += 2;
-    } else if (strcmp(kw, "courant_parabolic") == 0) {
-      courant_parabolic = number(iarg, kw, 0.0, true);
-      iarg += 2;
-    } else if (strcmp(kw, "dtreset") == 0) {
-      need(iarg, 2, kw);
-      dtreset = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
-    } else if (strcmp(kw, "sts") == 0) {
-      need(iarg, 2, kw);
-      sts_rkl2 = choice(kw, arg[iarg + 1], {"none", "rkl2"}) == 1;
-      iarg += 2;
-    } else if (strcmp(kw, "sts_max") == 0) {
-      need(iarg, 2, kw);
-      sts_max = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (sts_max < 2 || sts_max > 10000)
-        error->all(FLERR, "fix hypdiff/diffusion sts_max must be an integer from 2 to 10000 (got {})", arg[iarg + 1]);
-      iarg += 2;
+    } else if (p.is("epsilon")) {
+      epsilon = p.number(above(0.0));
+    } else if (p.is("courant")) {
+      courant = p.number(above(0.0));
+    } else if (p.is("courant_parabolic")) {
+      courant_parabolic = p.number(above(0.0));
+    } else if (p.is("dtreset")) {
+      dtreset = p.logical();
+    } else if (p.is("sts")) {
+      sts_rkl2 = p.choice() == 1;
+    } else if (p.is("sts_max")) {
+      sts_max = p.integer(2, 10000);
     } else
-      error->all(FLERR, "Unknown fix hypdiff/diffusion keyword '{}' (allowed: {})", kw, KEYWORDS);
+      p.unknown();
   }
 
   if (!kpar_p.given) error->all(FLERR, "fix hypdiff/diffusion: keyword kappa_par is required");
@@ -252,7 +168,7 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
   }
   if (mode == Mode::PARABOLIC && speed_rule == SpeedRule::SIGNAL && alpha > 0.0)
     error->all(FLERR, "fix hypdiff/diffusion vdiss signal needs mode hyperbolic (sqrt(kappa/tau) is "
-               "infinite at tau = 0); use vdiss min or sound, or alpha 0");
+               "infinite at tau = 0); use vdiss min or sound, or diss_alpha 0");
   if (diss_extrema && !recon)
     error->all(FLERR, "fix hypdiff/diffusion diss_select extrema needs recon yes (the pair's two slopes "
                "decide where the dissipation acts)");
@@ -350,9 +266,16 @@ void FixHypDiffDiffusion::init()
   if (group->count(igroup) == 0)
     error->all(FLERR, "fix hypdiff/diffusion {}: group {} has no atoms", id, group->names[igroup]);
   lesph = pair->gradient == PairHypDiff::Gradient::LESPH;
+  if (!diss_kernel && !lesph)
+    error->all(FLERR, "fix hypdiff/diffusion diss_gradient lesph needs pair_style {} gradient lesph (the "
+               "correction matrices are computed there)", force->pair_style);
   // the sound speed of Eq. 12 is the gas's: take the gamma of the style that defines the gas
   // (pair hypdiff/hydro) unless given
-  if (!gamma_given && fluid->gas_gamma() > 0.0) gamma = fluid->gas_gamma();
+  // one gamma per gas (issue 23 §4): where a pair style defines the gas, its gamma is the one
+  if (gamma_given && fluid->gas_gamma() > 0.0)
+    error->all(FLERR, "fix hypdiff/diffusion gamma: the gas's gamma is set by pair_style {} gamma ({}); "
+               "remove gamma here", force->pair_style, fluid->gas_gamma());
+  if (fluid->gas_gamma() > 0.0) gamma = fluid->gas_gamma();
   // LESPH pair gradients need C_j of ghosts; an SPH run with the linear-exact reconstruction
   // gradient needs C_i computed although the operators do not use it
   if (lesph) pair->ghost_cmat_requested = true;
@@ -474,7 +397,7 @@ void FixHypDiffDiffusion::evaluate_parameters()
       }
       // u <= 0 has no sound speed, so no tau: name the cause, not the infinite tau it gives
       HypDiffUtil::error_if_bad_atom(lmp, badu_atom, badu, "fix hypdiff/diffusion",
-                                     "needs u > 0 for speed sound (tau = kappa/(f c_s)^2; with alpha 0 "
+                                     "needs u > 0 for speed sound (tau = kappa/(f c_s)^2; with diss_alpha 0 "
                                      "nothing damps the undershoots of field-aligned conduction, see "
                                      "Known limitations in the doc), has u =");
     } else {

@@ -56,6 +56,9 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   // HypDiff::FluidPhysics: the channel's step limit enters fix hypdiff/fluid's step (dt auto)
   double step_limit_local() const override { return dt_limit_local * sts_factor(); }
   bool dtreset = false;
+  // the parsed logical keywords recon and diss_aligned (tests: one parse in every style)
+  bool recon_on() const { return recon; }
+  bool diss_aligned_on() const { return diss_aligned; }
 
   enum class Mode { HYPERBOLIC, PARABOLIC };
   enum class Align { FIELD, FIXED, ISOTROPIC };

@@ -4,6 +4,8 @@
 
 #include "fix_hypdiff_fluid.h"
 
+#include "hypdiff_keywords.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -40,36 +42,22 @@ FixHypDiffFluid::FixHypDiffFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
   global_freq = 1;
   extvector = 0;
 
-  int iarg = 3;
-  while (iarg < narg) {
-    if (strcmp(arg[iarg], "static") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid static", error);
-      static_particles = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "integrate") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid integrate", error);
-      integrate = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "dt") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid dt", error);
-      if (strcmp(arg[iarg + 1], "auto") == 0) dt_auto = true;
-      else if (strcmp(arg[iarg + 1], "fixed") == 0) dt_auto = false;
-      else error->all(FLERR, "fix hypdiff/fluid dt: unknown value '{}' (allowed: auto, fixed)", arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "courant_force") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid courant_force", error);
-      courant_force = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(courant_force > 0.0)) error->all(FLERR, "fix hypdiff/fluid courant_force must be > 0");
-      iarg += 2;
-    } else if (strcmp(arg[iarg], "hold") == 0) {
-      if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "fix hypdiff/fluid hold", error);
-      if (group->find(arg[iarg + 2]) < 0)
-        error->all(FLERR, "fix hypdiff/fluid hold {}: group '{}' does not exist", arg[iarg + 1], arg[iarg + 2]);
-      holds.emplace_back(arg[iarg + 1], arg[iarg + 2]);
-      iarg += 3;
+  using namespace HypDiffKeywords;
+  Parser p(lmp, "fix hypdiff/fluid", narg, arg, 3);
+  while (p.more()) {
+    if (p.is("static")) static_particles = p.logical();
+    else if (p.is("integrate")) integrate = p.logical();
+    else if (p.is("dt")) dt_auto = p.choice() == 0;
+    else if (p.is("courant_force")) courant_force = p.number(above(0.0));
+    else if (p.is("hold")) {
+      // hold FIELD GROUP: the field written NAME or d_NAME (d2_NAME for a vector field)
+      const char *fld = p.value(1), *grp = p.value(2);
+      if (group->find(grp) < 0)
+        error->all(FLERR, "fix hypdiff/fluid hold {}: group '{}' does not exist", fld, grp);
+      holds.emplace_back(field_name(field_name(fld, "d2_").c_str(), "d_"), grp);
+      p.skip(2);
     } else
-      error->all(FLERR, "Unknown fix hypdiff/fluid keyword '{}' (allowed: static, integrate, dt, courant_force, hold)",
-                 arg[iarg]);
+      p.unknown();
   }
   if (!holds.empty() && !integrate)
     error->all(FLERR, "fix hypdiff/fluid hold needs integrate yes (it holds a field the fix integrates)");

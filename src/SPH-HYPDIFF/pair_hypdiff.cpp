@@ -4,6 +4,8 @@
 
 #include "pair_hypdiff.h"
 
+#include "hypdiff_keywords.h"
+
 #include "atom.h"
 #include "atom_vec.h"
 #include "comm.h"
@@ -70,8 +72,8 @@ PairHypDiff::~PairHypDiff()
 void PairHypDiff::settings(int narg, char **arg)
 {
   reset_settings();
-  int iarg = 0;
-  while (iarg < narg) parse_keyword(narg, arg, iarg);
+  HypDiffKeywords::Parser p(lmp, std::string("pair_style ") + force->pair_style, narg, arg, 0);
+  while (p.more()) parse_keyword(p);
   finish_settings();
 }
 
@@ -85,7 +87,7 @@ void PairHypDiff::reset_settings()
   gradient = Gradient::LESPH;
   self_correction = true;
   cond_max = 1e3;
-  density_number = true;    // hypdiff/hydro sets its own default (mass)
+  density_number = true;    // the default of every hypdiff style (issue 23 §4)
   cut_auto = true;
   cut_auto_factor = 1.3;
 }
@@ -106,109 +108,54 @@ void PairHypDiff::finish_settings()
                self_correction ? "yes" : "no", static_cast<int>(std::floor(n_self * (1.0 + htol))) + 1);
 }
 
-void PairHypDiff::parse_keyword(int narg, char **arg, int &iarg)
+void PairHypDiff::parse_keyword(HypDiffKeywords::Parser &p)
 {
-  const std::string key = arg[iarg];
-  auto need = [&](int n) {
-    if (iarg + n + 1 > narg)
-      utils::missing_cmd_args(FLERR, fmt::format("pair_style {} {}", force->pair_style, key), error);
-  };
-  if (key == "kernel") {
-    need(1);
-    if (strcmp(arg[iarg + 1], "file") == 0) {
-      need(2);
-      const std::string path = utils::get_potential_file_path(arg[iarg + 2]);
+  using namespace HypDiffKeywords;
+  if (p.is("kernel")) {
+    if (strcmp(p.value(1), "file") == 0) {
+      const std::string path = utils::get_potential_file_path(p.value(2));
       if (path.empty())
-        error->all(FLERR, "pair_style hypdiff kernel file: cannot find '{}' (searched the current "
-                   "folder and LAMMPS_POTENTIALS)", arg[iarg + 2]);
+        error->all(FLERR, "{} kernel file: cannot find '{}' (searched the current folder and "
+                   "LAMMPS_POTENTIALS)", p.style, p.value(2));
       try {
         kernel = Kernel::from_file(path);
       } catch (const std::exception &e) {
-        error->all(FLERR, "pair_style hypdiff kernel file: {}", e.what());
+        error->all(FLERR, "{} kernel file: {}", p.style, e.what());
       }
-      iarg += 3;
+      p.skip(2);
     } else {
       try {
-        kernel = Kernel::from_name(arg[iarg + 1]);
+        kernel = Kernel::from_name(p.value(1));
       } catch (const std::exception &e) {
-        error->all(FLERR, "pair_style hypdiff kernel: {} or 'file <path>'", e.what());
+        error->all(FLERR, "{} kernel: {} or 'file <path>'", p.style, e.what());
       }
-      iarg += 2;
+      p.skip(1);
     }
-  } else if (key == "neighbors") {
-    need(1);
-    const int n = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-    if (n < 8 || n > 4096)
-      error->all(FLERR, "pair_style hypdiff neighbors must be an integer in [8, 4096], got {}", n);
-    nngb_target = n;
-    iarg += 2;
-  } else if (key == "hdef") {
-    need(1);
-    if (strcmp(arg[iarg + 1], "smooth") == 0) hdef = HDef::SMOOTH;
-    else if (strcmp(arg[iarg + 1], "count") == 0)
-      hdef = HDef::COUNT;
-    else
-      error->all(FLERR, "pair_style hypdiff hdef must be 'smooth' or 'count', got '{}'", arg[iarg + 1]);
-    iarg += 2;
-  } else if (key == "htol") {
-    need(1);
-    htol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (!(htol >= 1e-14 && htol <= 0.1))
-      error->all(FLERR, "pair_style hypdiff htol must be in [1e-14, 0.1], got {}", arg[iarg + 1]);
-    iarg += 2;
-  } else if (key == "gradient") {
-    need(1);
-    if (strcmp(arg[iarg + 1], "sph") == 0) gradient = Gradient::SPH;
-    else if (strcmp(arg[iarg + 1], "lesph") == 0)
-      gradient = Gradient::LESPH;
-    else
-      error->all(FLERR, "pair_style hypdiff gradient must be 'sph' or 'lesph', got '{}'",
-                 arg[iarg + 1]);
-    iarg += 2;
-  } else if (key == "cutoff") {
-    need(1);
-    if (strcmp(arg[iarg + 1], "auto") == 0) {
+  } else if (p.is("neighbors")) {
+    nngb_target = p.integer(8, 4096);
+  } else if (p.is("hdef")) {
+    hdef = p.choice() == 0 ? HDef::SMOOTH : HDef::COUNT;
+  } else if (p.is("htol")) {
+    htol = p.number(within(1e-14, 0.1));
+  } else if (p.is("gradient")) {
+    gradient = p.choice() == 0 ? Gradient::SPH : Gradient::LESPH;
+  } else if (p.is("cutoff")) {
+    if (strcmp(p.value(1), "auto") == 0) {
       cut_auto = true;
-      iarg += 2;
-      if (iarg < narg && utils::is_double(arg[iarg])) {
-        cut_auto_factor = utils::numeric(FLERR, arg[iarg], false, lmp);
-        if (!(cut_auto_factor >= 1.0 && cut_auto_factor <= 10.0))
-          error->all(FLERR, "pair_style hypdiff cutoff auto factor must be in [1, 10], got {}",
-                     arg[iarg]);
-        ++iarg;
-      }
+      p.skip(1);
+      p.optional_number(cut_auto_factor, within(1.0, 10.0));
     } else {
       cut_auto = false;
-      cut_global = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(cut_global > 0.0))
-        error->all(FLERR, "pair_style hypdiff cutoff must be 'auto' or a positive length, got {}",
-                   arg[iarg + 1]);
-      iarg += 2;
+      cut_global = p.number(above(0.0));
     }
-  } else if (key == "selfcorr") {
-    need(1);
-    self_correction = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-    iarg += 2;
-  } else if (key == "density") {
-    need(1);
-    if (strcmp(arg[iarg + 1], "mass") == 0) density_number = false;
-    else if (strcmp(arg[iarg + 1], "number") == 0)
-      density_number = true;
-    else
-      error->all(FLERR, "pair_style {} density must be 'mass' or 'number', got '{}'",
-                 force->pair_style, arg[iarg + 1]);
-    iarg += 2;
-  } else if (key == "cond_max") {
-    need(1);
-    cond_max = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (!(cond_max >= 1.0))
-      error->all(FLERR, "pair_style hypdiff cond_max must be >= 1, got {}", arg[iarg + 1]);
-    iarg += 2;
+  } else if (p.is("selfcorr")) {
+    self_correction = p.logical();
+  } else if (p.is("density")) {
+    density_number = p.choice() == 0;
+  } else if (p.is("cond_max")) {
+    cond_max = p.number(at_least(1.0));
   } else {
-    error->all(FLERR,
-               "Unknown pair_style {} keyword '{}' (allowed: kernel, neighbors, hdef, htol, "
-               "gradient, cutoff, selfcorr, density, cond_max{})",
-               force->pair_style, key, extra_keywords());
+    p.unknown();
   }
 }
 

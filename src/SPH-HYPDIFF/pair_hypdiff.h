@@ -27,6 +27,9 @@ PairStyle(hypdiff,PairHypDiff);
 #include <vector>
 
 namespace LAMMPS_NS {
+namespace HypDiffKeywords {
+  class Parser;
+}
 
 class PairHypDiff : public Pair {
  public:
@@ -193,10 +196,9 @@ class PairHypDiff : public Pair {
   virtual bool folds_correction() const { return false; }
   // C_i from its inverse (the moment sum), with the cond_max fallback: cmat, cond, fallback of i
   void store_correction(int i, const HypDiff::Mat3 &Cinv);
-  // parses one keyword of the engine at arg[iarg] and advances iarg; derived styles parse their
-  // own keywords first and list them in extra_keywords() for the error message
-  void parse_keyword(int narg, char **arg, int &iarg);
-  virtual const char *extra_keywords() const { return ""; }
+  // parses one keyword of the engine at the parser's position and advances it; derived styles
+  // try their own keywords first (the parser lists every keyword tried when none matches)
+  void parse_keyword(HypDiffKeywords::Parser &p);
 };
 
 }    // namespace LAMMPS_NS

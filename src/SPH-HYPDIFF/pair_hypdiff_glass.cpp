@@ -14,6 +14,7 @@
 #include "atom.h"
 #include "error.h"
 #include "fix_hypdiff_fluid.h"
+#include "hypdiff_keywords.h"
 #include "force.h"
 #include "neigh_list.h"
 
@@ -27,15 +28,10 @@ void PairHypDiffGlass::settings(int narg, char **arg)
 {
   reset_settings();
   csound = 1.0;
-  int iarg = 0;
-  while (iarg < narg) {
-    if (strcmp(arg[iarg], "csound") == 0) {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style hypdiff/glass csound", error);
-      csound = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(csound > 0.0)) error->all(FLERR, "pair_style hypdiff/glass csound must be > 0");
-      iarg += 2;
-    } else
-      parse_keyword(narg, arg, iarg);
+  HypDiffKeywords::Parser p(lmp, "pair_style hypdiff/glass", narg, arg, 0);
+  while (p.more()) {
+    if (p.is("csound")) csound = p.number(HypDiffKeywords::above(0.0));
+    else parse_keyword(p);
   }
   finish_settings();
 }

@@ -24,7 +24,6 @@ class PairHypDiffGlass : public PairHypDiff {
  protected:
   double csound = 1.0;
   void force_pass(int, int) override;
-  const char *extra_keywords() const override { return ", csound"; }
 };
 
 }    // namespace LAMMPS_NS

@@ -4,6 +4,8 @@
 
 #include "pair_hypdiff_hydro.h"
 
+#include "hypdiff_keywords.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
@@ -54,114 +56,34 @@ PairHypDiffHydro::~PairHypDiffHydro()
 void PairHypDiffHydro::settings(int narg, char **arg)
 {
   reset_settings();
-  // the hydro keeps the mass sum by default: its pressure follows rho too, and the examples'
-  // figures (hydrostatic, MTI) were measured with it; density number is the user's choice here
-  density_number = false;
-  gamma = 5.0 / 3.0, av_alpha = 1.0, av_beta = 2.0, balsara = true, recon = false, courant = 0.4;
+  // recon yes and density number, as in every hypdiff style (issue 23 §4: one keyword, one
+  // default; the examples state the recon and density they were measured with)
+  gamma = 5.0 / 3.0, av_alpha = 1.0, av_beta = 2.0, balsara = true, recon = true, courant = 0.4;
   av_switch = AVSwitch::BALSARA, av_alpha_max = 2.0, av_decay = 0.1, av_soft = 0.05;
   mhd = false, clean = true, clean_sigma = 1.0, resist_alpha = 1.0, resist_speed = ResistSpeed::CROSS;
   tensile = true, mhd_energy_exact = true;
-  auto need = [&](int iarg, const char *kw) {
-    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, std::string("pair_style hypdiff/hydro ") + kw, error);
-  };
-  auto nonneg = [&](int iarg, const char *kw) {
-    need(iarg, kw);
-    const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (!(v >= 0.0) || !std::isfinite(v))
-      error->all(FLERR, "pair_style hypdiff/hydro {} must be finite and >= 0, is {}", kw, arg[iarg + 1]);
-    return v;
-  };
-  int iarg = 0;
-  while (iarg < narg) {
-    const char *kw = arg[iarg];
-    if (strcmp(kw, "gamma") == 0) {
-      need(iarg, kw);
-      gamma = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(gamma > 1.0) || !std::isfinite(gamma))
-        error->all(FLERR, "pair_style hypdiff/hydro gamma must be > 1 and finite, is {}", arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(kw, "av_alpha") == 0) {
-      need(iarg, kw);
-      av_alpha = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(av_alpha >= 0.0) || !std::isfinite(av_alpha))
-        error->all(FLERR, "pair_style hypdiff/hydro av_alpha must be >= 0 and finite, is {}", arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(kw, "av_beta") == 0) {
-      need(iarg, kw);
-      av_beta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(av_beta >= 0.0) || !std::isfinite(av_beta))
-        error->all(FLERR, "pair_style hypdiff/hydro av_beta must be >= 0 and finite, is {}", arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(kw, "balsara") == 0) {
-      // the older spelling of av_switch balsara | none
-      need(iarg, kw);
-      av_switch = utils::logical(FLERR, arg[iarg + 1], false, lmp) ? AVSwitch::BALSARA : AVSwitch::NONE;
-      iarg += 2;
-    } else if (strcmp(kw, "av_switch") == 0) {
-      need(iarg, kw);
-      if (strcmp(arg[iarg + 1], "balsara") == 0) av_switch = AVSwitch::BALSARA;
-      else if (strcmp(arg[iarg + 1], "none") == 0) av_switch = AVSwitch::NONE;
-      else if (strcmp(arg[iarg + 1], "gasoline2") == 0) av_switch = AVSwitch::GASOLINE2;
-      else
-        error->all(FLERR, "pair_style hypdiff/hydro av_switch: unknown value '{}' (allowed: balsara, none, "
-                   "gasoline2)", arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(kw, "av_soft") == 0) {
-      av_soft = nonneg(iarg, kw);
-      iarg += 2;
-    } else if (strcmp(kw, "av_alpha_max") == 0 || strcmp(kw, "av_decay") == 0) {
-      need(iarg, kw);
-      const double v = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(v > 0.0) || !std::isfinite(v))
-        error->all(FLERR, "pair_style hypdiff/hydro {} must be > 0 and finite, is {}", kw, arg[iarg + 1]);
-      (strcmp(kw, "av_decay") == 0 ? av_decay : av_alpha_max) = v;
-      iarg += 2;
-    } else if (strcmp(kw, "recon") == 0) {
-      need(iarg, kw);
-      recon = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
-    } else if (strcmp(kw, "courant") == 0) {
-      need(iarg, kw);
-      courant = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(courant > 0.0) || !std::isfinite(courant))
-        error->all(FLERR, "pair_style hypdiff/hydro courant must be > 0 and finite, is {}", arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(kw, "mhd") == 0) {
-      need(iarg, kw);
-      mhd = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
-    } else if (strcmp(kw, "clean") == 0) {
-      need(iarg, kw);
-      clean = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
-    } else if (strcmp(kw, "clean_sigma") == 0) {
-      clean_sigma = nonneg(iarg, kw);
-      iarg += 2;
-    } else if (strcmp(kw, "resist_alpha") == 0) {
-      resist_alpha = nonneg(iarg, kw);
-      iarg += 2;
-    } else if (strcmp(kw, "resist_speed") == 0) {
-      need(iarg, kw);
-      if (strcmp(arg[iarg + 1], "cross") == 0) resist_speed = ResistSpeed::CROSS;
-      else if (strcmp(arg[iarg + 1], "fast") == 0) resist_speed = ResistSpeed::FAST;
-      else
-        error->all(FLERR, "pair_style hypdiff/hydro resist_speed: unknown value '{}' (allowed: cross, fast)",
-                   arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(kw, "mhd_energy") == 0) {
-      need(iarg, kw);
-      if (strcmp(arg[iarg + 1], "exact") == 0) mhd_energy_exact = true;
-      else if (strcmp(arg[iarg + 1], "gdsph") == 0) mhd_energy_exact = false;
-      else
-        error->all(FLERR, "pair_style hypdiff/hydro mhd_energy: unknown value '{}' (allowed: exact, gdsph)",
-                   arg[iarg + 1]);
-      iarg += 2;
-    } else if (strcmp(kw, "tensile") == 0) {
-      need(iarg, kw);
-      tensile = utils::logical(FLERR, arg[iarg + 1], false, lmp);
-      iarg += 2;
-    } else
-      parse_keyword(narg, arg, iarg);
+  using namespace HypDiffKeywords;
+  Parser p(lmp, "pair_style hypdiff/hydro", narg, arg, 0);
+  while (p.more()) {
+    if (p.is("gamma")) gamma = p.number(above(1.0));
+    else if (p.is("av_alpha")) av_alpha = p.number(at_least(0.0));
+    else if (p.is("av_beta")) av_beta = p.number(at_least(0.0));
+    else if (p.is("av_switch")) {
+      const int c = p.choice();
+      av_switch = c == 0 ? AVSwitch::BALSARA : (c == 1 ? AVSwitch::NONE : AVSwitch::GASOLINE2);
+    } else if (p.is("av_soft")) av_soft = p.number(at_least(0.0));
+    else if (p.is("av_alpha_max")) av_alpha_max = p.number(above(0.0));
+    else if (p.is("av_decay")) av_decay = p.number(above(0.0));
+    else if (p.is("recon")) recon = p.logical();
+    else if (p.is("courant")) courant = p.number(above(0.0));
+    else if (p.is("mhd")) mhd = p.logical();
+    else if (p.is("clean")) clean = p.logical();
+    else if (p.is("clean_sigma")) clean_sigma = p.number(at_least(0.0));
+    else if (p.is("resist_alpha")) resist_alpha = p.number(at_least(0.0));
+    else if (p.is("resist_speed")) resist_speed = p.choice() == 0 ? ResistSpeed::CROSS : ResistSpeed::FAST;
+    else if (p.is("mhd_energy")) mhd_energy_exact = p.choice() == 0;
+    else if (p.is("tensile")) tensile = p.logical();
+    else parse_keyword(p);
   }
   finish_settings();
   balsara = av_switch == AVSwitch::BALSARA;

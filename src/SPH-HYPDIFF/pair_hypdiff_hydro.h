@@ -63,7 +63,7 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   double av_alpha_max = 2.0;       // gasoline2: the largest per-particle alpha
   double av_decay = 0.1;           // gasoline2: decay on tau = h/(av_decay v_sig)
   double av_soft = 0.05;           // gasoline2: n = grad P/(|grad P| + av_soft P/h) (no direction in noise)
-  bool recon = false;
+  bool recon = true;    // the default of every style with recon (issue 23 §4)
   double courant = 0.4;
   // ---- mhd yes (hypdiff_mhd.h); mu_0 = 1 ----
   bool mhd = false;
@@ -97,11 +97,6 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
  protected:
   void force_pass(int, int) override;
   void add_neighbor_requests() override;
-  const char *extra_keywords() const override
-  {
-    return ", gamma, av_alpha, av_beta, balsara, recon, courant, av_switch, av_alpha_max, av_decay, av_soft, mhd, "
-           "clean, clean_sigma, resist_alpha, resist_speed, tensile, mhd_energy";
-  }
 
  private:
   static constexpr int HALF_LIST_ID = 1;
