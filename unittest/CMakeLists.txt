@@ -13,7 +13,7 @@ foreach(t kernel density geometry exact limiter diffusion hydro mhd)
   list(APPEND SPH_HYPDIFF_TEST_TARGETS test_${t})
 endforeach()
 
-foreach(t foundation diffusion hydro mhd robustness)
+foreach(t foundation diffusion hydro mhd robustness keywords)
   add_executable(test_lammps_${t} test_lammps_${t}.cpp lmp_main.cpp)
   target_link_libraries(test_lammps_${t} PRIVATE lammps GTest::gtest MPI::MPI_CXX)
   target_compile_definitions(test_lammps_${t} PRIVATE SPH_HYPDIFF_TEST_DATA="${TEST_DATA}")

@@ -198,7 +198,6 @@ HYDRO = dict(ENGINE,
              gamma=K("float", ["1.4", "1.6666667", "2.0", "1.01", "3"]),
              av_alpha=K("float", ["0", "0.5", "1", "2"]),
              av_beta=K("float", ["0", "1", "2", "4"]),
-             balsara=K("bool", ["yes", "no"]),
              av_switch=K("enum", ["balsara", "none", "gasoline2"]),
              av_alpha_max=K("float", ["0.5", "1", "2"]),
              av_decay=K("float", ["0.05", "0.1", "1"]),
@@ -230,15 +229,15 @@ DIFFUSION = {
     "bmin": K("float", ["0", "0.1", "1e-8", "0.5"]),
     "every": K("int", ["1", "2", "10", "1000"]),
     "recon": K("bool", ["yes", "no"]),
-    "recon_gradient": K("enum", ["lesph", "sph"]),
-    "dtensor": K("enum", ["pair", "mean", "own"]),
+    "recon_gradient": K("enum", ["sph", "lesph"]),
+    "dtensor": K("enum", ["harmonic", "mean", "own"]),
     "pair_density": K("enum", ["harmonic", "own"]),
     "pairs": K("enum", ["auto", "full", "compact", "shared"]),
     "volume": K("enum", ["rhoj", "rhoi"]),
     "divergence": K("enum", ["sum", "conjugate"]),
-    "diss_gradient": K("enum", ["kernel", "pair"]),
-    "alpha": K("float", ["0", "0.5", "1", "2"]),
-    "beta": K("float", ["0", "0.5", "1", "2"]),
+    "diss_gradient": K("enum", ["sph", "lesph"]),
+    "diss_alpha": K("float", ["0", "0.5", "1", "2"]),
+    "diss_beta": K("float", ["0", "0.5", "1", "2"]),
     "vdiss": K("enum", ["min", "sound", "signal", "kappa"]),
     "diss_select": K("enum", ["all", "extrema"]),
     "gamma": K("float", ["1.4", "1.6666667", "2"]),
@@ -247,9 +246,9 @@ DIFFUSION = {
     "courant_parabolic": K("float", ["0.1", "0.3", "0.5"]),
     "dtreset": K("bool", ["yes", "no"]),
 }
-GRADIENT = {"operator": K("enum", ["pair", "sph", "lesph"])}
-ERR_COMMON = {"kappa": K("float", ["0", "0.01", "1", "2"]), "tau": K("float", ["0", "0.1", "1", "2"]),
-              "model": K("enum", ["hyperbolic", "parabolic"]), "t0": K("float", ["0", "0.5", "-1", "10"])}
+GRADIENT = {"gradient": K("enum", ["sph", "lesph"])}
+ERR_COMMON = {"kappa_par": K("float", ["0", "0.01", "1", "2"]), "tau": K("float", ["0", "0.1", "1", "2"]),
+              "mode": K("enum", ["hyperbolic", "parabolic"]), "t0": K("float", ["0", "0.5", "-1", "10"])}
 ERROR_PROBLEMS = {
     "slab": dict(ERR_COMMON, uL=K("float", ["2", "1", "0"]), uR=K("float", ["1", "2", "-1"]),
                  x0=K("float", ["0", "5", "2.5"]), axis=K("enum", ["x", "y", "z"])),
@@ -405,7 +404,7 @@ class ErrorCompute(Cmd):
 
     def __init__(self, cid="err"):
         super().__init__("compute hypdiff/error", f"compute {cid} all hypdiff/error", None, [])
-        self.toks = ["u", "slab", "kappa", "1", "tau", "1", "uL", "2", "uR", "1"]
+        self.toks = ["u", "slab", "kappa_par", "1", "tau", "1", "uL", "2", "uR", "1"]
 
     def clone(self):
         return ErrorCompute()
@@ -413,13 +412,13 @@ class ErrorCompute(Cmd):
     def _fuzz(self, rng, mode="harsh"):
         if mode == "extreme":
             problem = rng.choice(list(ERROR_PROBLEMS))
-            toks, labels = mutate_keywords(rng, ERROR_PROBLEMS[problem], [("kappa", ["1"]), ("tau", ["1"])], mode)
+            toks, labels = mutate_keywords(rng, ERROR_PROBLEMS[problem], [("kappa_par", ["1"]), ("tau", ["1"])], mode)
             self.toks, self.labels = ["u", problem] + toks, [f"problem={problem}"] + labels
             return self
         field = rng.choice(["u", "d_u", "c"]) if rng.random() < 0.8 else rng.choice(["nope", "d2_B", '""', "rho"])
         problem = rng.choice(list(ERROR_PROBLEMS)) if rng.random() < 0.9 else rng.choice(["wave", '""', "1"])
         spec = ERROR_PROBLEMS.get(problem, ERROR_PROBLEMS["slab"])
-        basekv = [("kappa", ["1"]), ("tau", ["1"])] if rng.random() < 0.85 else []
+        basekv = [("kappa_par", ["1"]), ("tau", ["1"])] if rng.random() < 0.85 else []
         if rng.random() < 0.2:    # a keyword of another problem
             other = rng.choice([p for p in ERROR_PROBLEMS if p != problem])
             spec = dict(spec, **ERROR_PROBLEMS[other])

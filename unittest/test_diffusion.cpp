@@ -206,7 +206,7 @@ TEST(DiffusionTensor, PairConductivityBothSides)
   }
 }
 
-// dtensor pair: the series conductance of the pair (harmonic mean of K = rho k)
+// dtensor harmonic: the series conductance of the pair (harmonic mean of K = rho k)
 TEST(DiffusionTensor, HarmonicPairConductivity)
 {
   const Vec3 g(0.3, -1.1, 0.7);

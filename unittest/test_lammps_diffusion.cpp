@@ -83,18 +83,18 @@ INSTANTIATE_TEST_SUITE_P(
                       ConservationCase{"hyp_sph_recon", "sph", "tau 1.0 recon yes"},
                       ConservationCase{"hyp_lesph_norecon", "lesph", "tau 1.0 recon no"},
                       ConservationCase{"hyp_sph_own_tensor", "sph", "tau 1.0 dtensor own volume rhoi"},
-                      ConservationCase{"hyp_lesph_conjugate", "lesph", "tau 1.0 divergence conjugate diss_gradient pair"},
+                      ConservationCase{"hyp_lesph_conjugate", "lesph", "tau 1.0 divergence conjugate diss_gradient lesph"},
                       ConservationCase{"hyp_lesph_diss_aligned", "lesph", "tau 1.0 recon yes diss_aligned yes"},
                       ConservationCase{"hyp_lesph_vdiss_kappa_extrema", "lesph", "tau 1.0 recon yes vdiss kappa diss_select extrema"},
                       ConservationCase{"par_lesph", "lesph", "mode parabolic courant_parabolic 0.05"},
-                      ConservationCase{"par_sph_dissipation", "sph", "mode parabolic alpha 0.5 recon yes"}),
+                      ConservationCase{"par_sph_dissipation", "sph", "mode parabolic diss_alpha 0.5 recon yes"}),
     [](const auto &info) { return std::string(info.param.name); });
 
 // pairs full | compact: two layouts of the pair list, the same numbers to the bit (static runs,
 // and a moving gas where auto picks compact)
 TEST(PairLayouts, FullAndCompactAgreeToTheBit)
 {
-  for (const char *extra : {" recon yes", " recon yes divergence conjugate diss_gradient pair",
+  for (const char *extra : {" recon yes", " recon yes divergence conjugate diss_gradient lesph",
                             " recon yes diss_aligned yes"}) {
     std::vector<double> u[2];
     for (int c = 0; c < 2; ++c) {
@@ -117,7 +117,7 @@ TEST(PairLayouts, FullAndCompactAgreeToTheBit)
       read_glass(l);
       l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "region lower block INF INF INF INF INF 6",
               "group lower region lower", "fix fl all hypdiff/fluid integrate yes",
-              "pair_style hypdiff/hydro neighbors 64 recon yes", "pair_coeff * *",
+              "pair_style hypdiff/hydro density mass neighbors 64 recon yes", "pair_coeff * *",
               "variable u0 atom 1.0+0.5*sin(2*PI*x/10)", "set group all d_u v_u0",
               "velocity all set 0.02 0.01 0", std::string("fix d ") + grp + " hypdiff/diffusion kappa_par 0.3 tau 0.5 align "
               "isotropic pairs " + layouts[c], "run 20 post no"});
@@ -163,7 +163,7 @@ TEST(Alignment, PerpendicularSlabKeepsItsStep)
   const double perp_norecon = slab_change(false, "lesph", "recon no");
   const double perp_aligned = slab_change(false, "lesph", "recon yes diss_aligned yes");
   double max_noalpha = 0.0;
-  const double perp_noalpha = slab_change(false, "lesph", "alpha 0", &max_noalpha);
+  const double perp_noalpha = slab_change(false, "lesph", "diss_alpha 0", &max_noalpha);
   std::printf("slab change L1: par %.4g, perp: recon %.4g, no recon %.4g, diss_aligned %.4g, alpha 0 %.4g (max %.3g)\n",
               par, perp_recon, perp_norecon, perp_aligned, perp_noalpha, max_noalpha);
   // On this small box (two steps 5 spacings apart) the leak fills a large part of the volume, so
@@ -199,7 +199,7 @@ TEST(Alignment, Eq12KappaCapAndExtremaSelectionCutTheLeak)
     return s / u0.size();
   };
   const double lmin = leak("vdiss min"), lkappa = leak(""), lext = leak("vdiss min diss_select extrema"),
-               lboth = leak("vdiss kappa diss_select extrema"), lnone = leak("alpha 0");
+               lboth = leak("vdiss kappa diss_select extrema"), lnone = leak("diss_alpha 0");
   std::printf("perpendicular leak L1: vdiss min %.4g, kappa %.4g, extrema %.4g, both %.4g, alpha 0 %.4g\n",
               lmin, lkappa, lext, lboth, lnone);
   EXPECT_LT(lkappa, 0.25 * lmin);
@@ -217,7 +217,7 @@ TEST(ParabolicLimit, TinyTauMatchesTheParabolicBaseline)
   const std::string u = "1.0+exp(-((x-5)^2+(y-5)^2+(z-5)^2)/4.5)";
   Lmp par, hyp;
   diffusion_scene(par, "lesph", u, "1", "0", "0", "kappa_par 1.0 mode parabolic align field B");
-  diffusion_scene(hyp, "lesph", u, "1", "0", "0", "kappa_par 1.0 tau 1e-9 alpha 0 align field B");
+  diffusion_scene(hyp, "lesph", u, "1", "0", "0", "kappa_par 1.0 tau 1e-9 diss_alpha 0 align field B");
   const double dt = par.eval("f_diff");
   for (Lmp *l : {&par, &hyp}) l->cmds({"timestep " + std::to_string(dt), "run 40 post no"});
   const std::vector<double> up = field_u(par), uh = field_u(hyp), u0 = [&] {
@@ -344,12 +344,12 @@ TEST(Parameters, VaryingKappaSetsTheStepLimit)
   EXPECT_LT(std::fabs(a.eval("f_diff[2]") - e0) / e0, 1e-13);
 }
 
-// issue 23: dtensor pair with conductivities near 1e160 stopped with a NaN (the harmonic mean's
+// issue 23: dtensor harmonic with conductivities near 1e160 stopped with a NaN (the harmonic mean's
 // products overflow) where dtensor own ran. The parabolic equation is scale-free: kappa x s over
 // a step dt/s is the same run, to round-off (s = 1e160), with either tensor rule.
 TEST(Parameters, HugeFiniteKappaIsTheScaledRun)
 {
-  for (const char *rule : {"pair", "own"}) {
+  for (const char *rule : {"harmonic", "own"}) {
     struct Result {
       std::vector<double> u0, u;
       double limit;
@@ -455,9 +455,9 @@ TEST(ExactCompute, PulseSetToTheExactSolutionHasZeroError)
           // (LAMMPS: unary minus binds tighter than ^, so -(x-5)^2 would be +(x-5)^2)
           "variable u0 atom 1.0+2.0*0.7/sqrt(v_s2)*exp(-((x-5)^2)/(2*v_s2))*exp(-((y-5)^2+(z-5)^2)/0.98)",
           "set group all d_u v_u0",
-          "compute e all hypdiff/error u pulse kappa 0.2 model parabolic sigma0 0.7 u0 1.0 A 2.0 "
+          "compute e all hypdiff/error u pulse kappa_par 0.2 mode parabolic sigma0 0.7 u0 1.0 A 2.0 "
           "center 5 5 5 t0 -0.5",
-          "compute f all hypdiff/error u pulse kappa 0.2 model parabolic sigma0 0.7 u0 1.0 A 2.0 "
+          "compute f all hypdiff/error u pulse kappa_par 0.2 mode parabolic sigma0 0.7 u0 1.0 A 2.0 "
           "center 5 5 5",
           "thermo_style custom step c_e[1] c_f[1]", "run 0 post no"});
   EXPECT_LT(l.eval("c_e[3]"), 1e-8);    // measured 2.4e-9 (the x images)
@@ -563,7 +563,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadDiffusion{"speed_sound_no_factor", {"fix d all hypdiff/diffusion kappa_par 1 speed sound"},
                      "speed sound"},
         BadDiffusion{"speed_sound_zero", {"fix d all hypdiff/diffusion kappa_par 1 speed sound 0 align isotropic"},
-                     "speed sound: the factor must be finite and > 0"},
+                     "speed sound must be > 0, got 0"},
         BadDiffusion{"speed_sound_cold", {"set group all d_u 0.0",
                                           "fix d all hypdiff/diffusion kappa_par 1 speed sound 1 align isotropic",
                                           "run 0 post no"},
@@ -575,14 +575,14 @@ INSTANTIATE_TEST_SUITE_P(
                      "pairs shared: pair_style hypdiff has no force pass"},
         BadDiffusion{"bad_pair_density", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pair_density mean"},
                      "harmonic, own"},
-        BadDiffusion{"bad_dtensor", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic dtensor harmonic"},
-                     "pair, mean, own"},
+        BadDiffusion{"bad_dtensor", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic dtensor series"},
+                     "dtensor: unknown value 'series' (allowed: harmonic, mean, own)"},
         BadDiffusion{"sts_hyperbolic", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 sts rkl2 align isotropic"},
                      "sts rkl2 needs mode parabolic"},
         BadDiffusion{"sts_unknown", {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rk4 align isotropic"},
                      "none, rkl2"},
         BadDiffusion{"sts_max_one", {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rkl2 sts_max 1 align isotropic"},
-                     "sts_max must be an integer from 2 to 10000"},
+                     "sts_max must be an integer in [2, 10000], got 1"},
         BadDiffusion{"sts_too_many_stages",
                      {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rkl2 sts_max 2 align isotropic",
                       "run 0 post no", "timestep 1000", "run 1 post no"},
@@ -614,26 +614,26 @@ INSTANTIATE_TEST_SUITE_P(
         BadDiffusion{"unknown_diss_select", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 diss_select some"},
                      "diss_select: unknown value 'some' (allowed: all, extrema)"},
         BadDiffusion{"unknown_diss_aligned", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 diss_aligned maybe"},
-                     "diss_aligned: unknown value 'maybe' (allowed: no, yes)"},
+                     "Expected boolean parameter instead of 'maybe'"},
         BadDiffusion{"parabolic_signal_speed",
-                     {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic vdiss signal alpha 1"},
+                     {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic vdiss signal diss_alpha 1"},
                      "vdiss signal needs mode hyperbolic"},
         BadDiffusion{"unknown_divergence", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 divergence mean"},
                      "divergence: unknown value 'mean' (allowed: sum, conjugate)"},
         BadDiffusion{"unknown_diss_gradient", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 diss_gradient c"},
-                     "diss_gradient: unknown value 'c' (allowed: kernel, pair)"},
-        BadDiffusion{"negative_alpha", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 alpha -1"}, "alpha must be >= 0"},
-        BadDiffusion{"negative_beta", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 beta -1"}, "beta must be >= 0"},
+                     "diss_gradient: unknown value 'c' (allowed: sph, lesph)"},
+        BadDiffusion{"negative_alpha", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 diss_alpha -1"}, "diss_alpha must be >= 0"},
+        BadDiffusion{"negative_beta", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 diss_beta -1"}, "diss_beta must be >= 0"},
         BadDiffusion{"negative_bmin", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 bmin -1"}, "bmin must be >= 0"},
         BadDiffusion{"gamma_one", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 gamma 1"}, "gamma must be > 1"},
         BadDiffusion{"zero_epsilon", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 epsilon 0"}, "epsilon must be > 0"},
         BadDiffusion{"zero_courant", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 courant 0"}, "courant must be > 0"},
         BadDiffusion{"zero_courant_par", {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic courant_parabolic 0"},
                      "courant_parabolic must be > 0"},
-        BadDiffusion{"zero_every", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 every 0"}, "every must be >= 1"},
-        BadDiffusion{"error_ring_radii", {"compute e all hypdiff/error u ring kappa 1 tau 1 r1 0.8 r2 0.7"},
+        BadDiffusion{"zero_every", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 every 0"}, "every must be an integer in [1, 2147483647], got 0"},
+        BadDiffusion{"error_ring_radii", {"compute e all hypdiff/error u ring kappa_par 1 tau 1 r1 0.8 r2 0.7"},
                      "ring needs 0 <= r1 < r2"},
-        BadDiffusion{"error_pulse_sigma", {"compute e all hypdiff/error u pulse kappa 1 tau 1 sigma0 0"},
+        BadDiffusion{"error_pulse_sigma", {"compute e all hypdiff/error u pulse kappa_par 1 tau 1 sigma0 0"},
                      "pulse needs sigma0 > 0"},
         BadDiffusion{"unknown_keyword", {"fix d all hypdiff/diffusion kappa_par 1 tau 1 flux yes"},
                      "Unknown fix hypdiff/diffusion keyword 'flux' (allowed: field, kappa_par"},
@@ -665,14 +665,14 @@ INSTANTIATE_TEST_SUITE_P(
                      {"pair_style lj/cut 1.0", "pair_coeff * * 1 1",
                       "fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic", "run 0"},
                      "pair_style hypdiff"},
-        BadDiffusion{"error_unknown_problem", {"compute e all hypdiff/error u sphere kappa 1"},
+        BadDiffusion{"error_unknown_problem", {"compute e all hypdiff/error u sphere kappa_par 1"},
                      "unknown problem 'sphere' (allowed: slab, ring, pulse)"},
         BadDiffusion{"error_missing_kappa", {"compute e all hypdiff/error u slab tau 1"},
-                     "keyword kappa is required"},
-        BadDiffusion{"error_hyperbolic_no_tau", {"compute e all hypdiff/error u ring kappa 1"},
-                     "model hyperbolic needs tau > 0"},
-        BadDiffusion{"error_unknown_keyword", {"compute e all hypdiff/error u ring kappa 1 tau 1 uL 3"},
-                     "unknown keyword 'uL' (allowed: kappa, tau, model, t0, ubg"},
-        BadDiffusion{"error_bad_axis", {"compute e all hypdiff/error u slab kappa 1 tau 1 axis w"},
+                     "keyword kappa_par is required"},
+        BadDiffusion{"error_hyperbolic_no_tau", {"compute e all hypdiff/error u ring kappa_par 1"},
+                     "mode hyperbolic needs tau > 0"},
+        BadDiffusion{"error_unknown_keyword", {"compute e all hypdiff/error u ring kappa_par 1 tau 1 uL 3"},
+                     "Unknown compute hypdiff/error ring keyword 'uL' (allowed: kappa_par, tau, t0, mode, ubg"},
+        BadDiffusion{"error_bad_axis", {"compute e all hypdiff/error u slab kappa_par 1 tau 1 axis w"},
                      "axis: unknown value 'w' (allowed: x, y, z)"}),
     [](const auto &info) { return std::string(info.param.name); });

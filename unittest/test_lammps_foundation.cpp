@@ -145,7 +145,7 @@ double linear_gradient_error(const std::string &gradient, const std::string &op)
           "pair_style hypdiff kernel wendland/c4 neighbors 64 gradient " + gradient,
           "pair_coeff * *", "variable lin atom 2*x-3*y+0.5*z+10", "set group all d_u v_lin",
           "region inner block 3 7 3 7 3 7", "group inner region inner",
-          "compute g inner hypdiff/gradient d_u operator " + op, "run 0"});
+          "compute g inner hypdiff/gradient d_u" + (op.empty() ? "" : " gradient " + op), "run 0"});
   auto *c = l.compute("g");
   c->compute_peratom();
   double worst = 0.0;
@@ -167,14 +167,14 @@ double linear_gradient_error(const std::string &gradient, const std::string &op)
 
 TEST(LinearExactness, LesphGradientIsExactToRoundOff)
 {
-  const double e = linear_gradient_error("lesph", "pair");
+  const double e = linear_gradient_error("lesph", "");
   std::printf("[ MEASURE  ] LESPH gradient of a linear field on the glass: max rel error %.3e\n", e);
   EXPECT_LT(e, 1e-10);
 }
 
 TEST(LinearExactness, SphGradientErrorIsReported)
 {
-  const double e = linear_gradient_error("sph", "pair");
+  const double e = linear_gradient_error("sph", "");
   std::printf("[ MEASURE  ] SPH difference gradient of a linear field on the glass: max rel error "
               "%.3e\n", e);
   EXPECT_GT(e, 1e-4);    // the plain SPH gradient is not exact on a glass
@@ -318,7 +318,7 @@ TEST(StaticMode, SupportListReleasedUnlessAGradientAsks)
   };
   Lmp early, late;
   scene(early);
-  early.cmds({"compute g all hypdiff/gradient d_u operator lesph", "run 5"});
+  early.cmds({"compute g all hypdiff/gradient d_u gradient lesph", "run 5"});
   scene(late);
   late.cmds({"run 5"});
   auto *pe = dynamic_cast<LAMMPS_NS::PairHypDiff *>(early.lmp->force->pair);
@@ -331,7 +331,7 @@ TEST(StaticMode, SupportListReleasedUnlessAGradientAsks)
   // the pages hold at least the entries (j and r: 12 bytes each); released: none of them
   EXPECT_GE(pe->memory_usage() - pl->memory_usage(), 12.0 * support_entries);
   const auto g_early = gradients(early);
-  late.cmds({"compute g all hypdiff/gradient d_u operator lesph", "run 0"});
+  late.cmds({"compute g all hypdiff/gradient d_u gradient lesph", "run 0"});
   const auto g_late = gradients(late);
   ASSERT_EQ(g_early.size(), g_late.size());
   for (size_t k = 0; k < g_early.size(); ++k) ASSERT_EQ(g_early[k], g_late[k]) << k;
@@ -413,19 +413,19 @@ INSTANTIATE_TEST_SUITE_P(
                  "neighbors must be an integer in [8, 4096], got 3"},
         BadInput{"neighbors_not_integer",
                  {"fix fl all hypdiff/fluid", "pair_style hypdiff neighbors 6.5"},
-                 "Expected integer parameter instead of '6.5'"},
+                 "pair_style hypdiff neighbors must be an integer in [8, 4096], got 6.5"},
         BadInput{"missing_argument", {"fix fl all hypdiff/fluid", "pair_style hypdiff neighbors"},
                  "Illegal pair_style hypdiff neighbors command: missing argument"},
         BadInput{"unknown_pair_keyword", {"fix fl all hypdiff/fluid", "pair_style hypdiff smooth 3"},
                  "Unknown pair_style hypdiff keyword 'smooth' (allowed: kernel, neighbors, hdef"},
         BadInput{"bad_density", {"fix fl all hypdiff/fluid", "pair_style hypdiff density volume"},
-                 "density must be 'mass' or 'number', got 'volume'"},
+                 "pair_style hypdiff density: unknown value 'volume' (allowed: number, mass)"},
         BadInput{"bad_hdef", {"fix fl all hypdiff/fluid", "pair_style hypdiff hdef exact"},
-                 "hdef must be 'smooth' or 'count', got 'exact'"},
+                 "pair_style hypdiff hdef: unknown value 'exact' (allowed: smooth, count)"},
         BadInput{"bad_gradient", {"fix fl all hypdiff/fluid", "pair_style hypdiff gradient isph"},
-                 "gradient must be 'sph' or 'lesph', got 'isph'"},
+                 "pair_style hypdiff gradient: unknown value 'isph' (allowed: sph, lesph)"},
         BadInput{"negative_cutoff", {"fix fl all hypdiff/fluid", "pair_style hypdiff cutoff -1"},
-                 "cutoff must be 'auto' or a positive length, got -1"},
+                 "pair_style hypdiff cutoff must be > 0, got -1"},
         BadInput{"bad_htol", {"fix fl all hypdiff/fluid", "pair_style hypdiff htol 0.5"},
                  "htol must be in [1e-14, 0.1], got 0.5"},
         BadInput{"bad_cond_max", {"fix fl all hypdiff/fluid", "pair_style hypdiff cond_max 0.1"},
@@ -443,8 +443,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "mass"},
         BadInput{"lesph_operator_without_lesph",
                  {"fix fl all hypdiff/fluid", "pair_style hypdiff gradient sph", "pair_coeff * *",
-                  "compute g all hypdiff/gradient d_u operator lesph", "run 0"},
-                 "operator lesph needs pair_style hypdiff gradient lesph"},
+                  "compute g all hypdiff/gradient d_u gradient lesph", "run 0"},
+                 "gradient lesph needs pair_style hypdiff gradient lesph"},
         BadInput{"unknown_fix_keyword", {"fix fl all hypdiff/fluid moving yes"},
                  "Unknown fix hypdiff/fluid keyword 'moving' (allowed: static, integrate, dt, courant_force, hold)"},
         BadInput{"two_fluid_fixes", {"fix fl all hypdiff/fluid", "fix f2 all hypdiff/fluid"},
@@ -452,8 +452,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"unknown_atom_field", {"fix fl all hypdiff/fluid", "compute a all hypdiff/atom foo"},
                  "Unknown compute hypdiff/atom field 'foo' (allowed: nngb, count"},
         BadInput{"gradient_bad_field",
-                 {"fix fl all hypdiff/fluid", "compute g all hypdiff/gradient x"},
-                 "field must be 'v' or a custom property 'd_NAME', got 'x'"},
+                 {"fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff * *", "compute g all hypdiff/gradient x", "run 0"},
+                 "d_x is not a custom per-atom double vector"},
         BadInput{"gradient_missing_property",
                  {"fix fl all hypdiff/fluid", PAIR_OK, "pair_coeff * *",
                   "compute g all hypdiff/gradient d_nothere", "run 0"},
@@ -469,7 +469,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "self-contribution factor"},
         BadInput{"cutoff_auto_factor_too_small",
                  {"fix fl all hypdiff/fluid", "pair_style hypdiff cutoff auto 0.5"},
-                 "cutoff auto factor must be in [1, 10], got 0.5"},
+                 "pair_style hypdiff: the value 0.5 must be in [1, 10]"},
         BadInput{"glass_negative_csound",
                  {"fix fl all hypdiff/fluid", "pair_style hypdiff/glass csound -1"},
                  "pair_style hypdiff/glass csound must be > 0"},
@@ -479,8 +479,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"stats_takes_no_args", {"compute st all hypdiff/stats rho"},
                  "compute hypdiff/stats takes no arguments"},
         BadInput{"gradient_bad_operator",
-                 {"fix fl all hypdiff/fluid", "compute g all hypdiff/gradient d_u operator isph"},
-                 "operator must be pair, sph or lesph, got 'isph'"},
+                 {"fix fl all hypdiff/fluid", "compute g all hypdiff/gradient d_u gradient isph"},
+                 "compute hypdiff/gradient gradient: unknown value 'isph' (allowed: sph, lesph)"},
         BadInput{"atom_compute_no_fields", {"compute a all hypdiff/atom"},
                  "Illegal compute hypdiff/atom command: missing argument"},
         BadInput{"compute_invoked_on_stale_step",

@@ -24,7 +24,7 @@ void hydro_scene(Lmp &l, const std::string &pair_args, const std::string &uinit,
   read_glass(l);
   l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes",
           "fix fl all hypdiff/fluid " + fluid_args,
-          "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 cutoff auto 1.6 " + pair_args,
+          "pair_style hypdiff/hydro recon no density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6 " + pair_args,
           "pair_coeff * *", "variable u0 atom " + uinit, "set group all d_u v_u0",
           "variable vx0 atom 0.3*sin(2*PI*y/10)", "variable vy0 atom 0.2*cos(2*PI*z/10)",
           "variable vz0 atom 0.1*sin(2*PI*x/10)", "velocity all set v_vx0 v_vy0 v_vz0",
@@ -46,7 +46,7 @@ TEST(Hydro, CorrectionFromTheGradientPassMatchesTheGeometryPass)
     Lmp l;
     read_glass(l);
     l.cmds({"neighbor 0.5 bin", "fix fl all hypdiff/fluid integrate yes",
-            "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 cutoff auto 1.6 balsara yes gradient " + gradient,
+            "pair_style hypdiff/hydro recon no density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6 av_switch balsara gradient " + gradient,
             "pair_coeff * *", "variable u0 atom 1.0+0.3*sin(2*PI*x/10)", "set group all d_u v_u0",
             "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0"});
     if (channel) l.cmds({"fix diff all hypdiff/diffusion kappa_par 0.1 tau 1 align isotropic"});
@@ -102,13 +102,13 @@ INSTANTIATE_TEST_SUITE_P(Hydro, HydroConservation,
                          ::testing::Values(HydroCase{"gdsph", "gradient sph"},
                                            HydroCase{"lesph", "gradient lesph"},
                                            HydroCase{"lesph_recon", "gradient lesph recon yes"},
-                                           HydroCase{"sph_no_balsara", "gradient sph balsara no"},
+                                           HydroCase{"sph_no_balsara", "gradient sph av_switch none"},
                                            HydroCase{"lesph_recon_gasoline2", "gradient lesph recon yes av_switch gasoline2"}),
                          [](const auto &info) { return std::string(info.param.name); });
 
 // av_switch none is the older balsara no (the same pair terms, to the bit); av_switch balsara the
-// default (balsara yes)
-TEST(Hydro, AvSwitchNoneIsBalsaraNo)
+// default; balsara yes|no is refused with the rename (issue 23 §4)
+TEST(Hydro, AvSwitchNoneDiffersFromTheDefault)
 {
   auto forces = [](const std::string &args) {
     Lmp l;
@@ -119,7 +119,6 @@ TEST(Hydro, AvSwitchNoneIsBalsaraNo)
       for (int d = 0; d < 3; ++d) out.push_back(l.lmp->atom->f[i][d]);
     return out;
   };
-  EXPECT_EQ(forces("av_switch none"), forces("balsara no"));
   EXPECT_EQ(forces("av_switch balsara"), forces(""));
   EXPECT_NE(forces("av_switch none"), forces(""));
 }
@@ -130,11 +129,11 @@ TEST(Hydro, Gasoline2FieldsDeclaredOnlyWhenChosen)
 {
   Lmp l;
   read_glass(l);
-  l.cmds({"fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro neighbors 64", "pair_coeff * *"});
+  l.cmds({"fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass neighbors 64", "pair_coeff * *"});
   int flag, cols;
   EXPECT_LT(l.lmp->atom->find_custom("alpha", flag, cols), 0);
   EXPECT_LT(l.lmp->atom->find_custom("shock", flag, cols), 0);
-  l.cmd("pair_style hypdiff/hydro neighbors 64 av_switch gasoline2");
+  l.cmd("pair_style hypdiff/hydro recon no density mass neighbors 64 av_switch gasoline2");
   EXPECT_GE(l.lmp->atom->find_custom("alpha", flag, cols), 0);
   EXPECT_GE(l.lmp->atom->find_custom("shock", flag, cols), 0);
   EXPECT_NE(l.lmp->modify->get_fix_by_id("fl_KDK_alpha"), nullptr);
@@ -249,7 +248,7 @@ TEST(Hydro, FixedBoundaryWithFrozenWallsHoldsTheGas)
     l.cmds({"change_box all boundary p p f", "region wall block INF INF INF INF 2.6 7.4 side out units box",
             "group wall region wall", "group gas subtract all wall", "neighbor 0.5 bin",
             "neigh_modify every 1 delay 0 check yes", "fix fl gas hypdiff/fluid integrate yes",
-            "pair_style hypdiff/hydro neighbors 64 gradient lesph cutoff auto 1.6", "pair_coeff * *",
+            "pair_style hypdiff/hydro recon no density mass neighbors 64 gradient lesph cutoff auto 1.6", "pair_coeff * *",
             "set group all d_u 1.0", "velocity all set 0 0 0", "variable zg atom z",
             "compute zmin gas reduce min v_zg", "compute zcm gas com", "thermo_modify lost error",
             "run 0 post no"});
@@ -282,7 +281,7 @@ TEST(Hydro, FrozenParticlesNeitherMoveNorHeat)
   l.cmds({"region slab block INF INF INF INF 4 6 units box", "group frozen region slab",
           "group mobile subtract all frozen", "neighbor 0.5 bin",
           "fix fl mobile hypdiff/fluid integrate yes",
-          "pair_style hypdiff/hydro neighbors 64 cutoff auto 1.6", "pair_coeff * *",
+          "pair_style hypdiff/hydro recon no density mass neighbors 64 cutoff auto 1.6", "pair_coeff * *",
           "variable u0 atom 1.0+(x>5)", "set group all d_u v_u0", "velocity all set 0 0 0",
           "variable fx atom x", "variable fu atom d_u", "fix keep frozen store/state 0 x y z d_u",
           "run 20 post no"});
@@ -317,7 +316,7 @@ HoldResult run_hold(const std::vector<std::string> &extra)
   read_glass(l);
   l.cmds({"region slab block INF INF INF INF 4 6 units box", "group res region slab", "neighbor 0.5 bin",
           "fix fl all hypdiff/fluid integrate yes hold u res",
-          "pair_style hypdiff/hydro neighbors 64 cutoff auto 1.6", "pair_coeff * *",
+          "pair_style hypdiff/hydro recon no density mass neighbors 64 cutoff auto 1.6", "pair_coeff * *",
           "variable u0 atom 1.0+(x>5)", "set group all d_u v_u0",
           "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0"});
   l.cmds(extra);
@@ -359,7 +358,7 @@ TEST(Hydro, HoldFindsItsGroupByNameAtEveryInit)
     read_glass(l);
     l.cmds({"region slab block INF INF INF INF 4 6 units box", "region low block INF INF INF INF 0 2 units box",
             "region high block INF INF INF INF 7 9 units box", "group res region slab", "neighbor 0.5 bin",
-            "fix fl all hypdiff/fluid integrate yes hold u res", "pair_style hypdiff/hydro neighbors 64 cutoff auto 1.6",
+            "fix fl all hypdiff/fluid integrate yes hold u res", "pair_style hypdiff/hydro recon no density mass neighbors 64 cutoff auto 1.6",
             "pair_coeff * *", "variable u0 atom 1.0+(x>5)", "set group all d_u v_u0",
             "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0", "run 0 post no"});
   };
@@ -426,7 +425,7 @@ BlastResult run_blast(const std::string &cutoff_args, const std::vector<std::str
   l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes",
           "fix fl all hypdiff/fluid integrate yes"});
   l.cmds(extra);
-  l.cmds({"pair_style hypdiff/hydro neighbors 64 gradient sph " + cutoff_args, "pair_coeff * *",
+  l.cmds({"pair_style hypdiff/hydro recon no density mass neighbors 64 gradient sph " + cutoff_args, "pair_coeff * *",
           "variable u0 atom 1e-4+50*exp(-((x-5)^2+(y-5)^2+(z-5)^2)/2)", "set group all d_u v_u0",
           "velocity all set 0 0 0", "run 0 post no"});
   auto *pair = dynamic_cast<LAMMPS_NS::PairHypDiff *>(l.lmp->force->pair);
@@ -468,7 +467,7 @@ TEST(Hydro, CutoffGrowthRefusedWithForeignListsThenClearError)
   const std::string msg = error_of(
       setup, {"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes",
               "fix fl all hypdiff/fluid integrate yes", "compute cn all coord/atom cutoff 1.0",
-              "dump d all custom 1 /dev/null id c_cn", "pair_style hypdiff/hydro neighbors 64 gradient sph cutoff auto 1.15",
+              "dump d all custom 1 /dev/null id c_cn", "pair_style hypdiff/hydro recon no density mass neighbors 64 gradient sph cutoff auto 1.15",
               "pair_coeff * *", "variable u0 atom 1e-4+50*exp(-((x-5)^2+(y-5)^2+(z-5)^2)/2)",
               "set group all d_u v_u0", "run 60 post no"});
   EXPECT_NE(msg.find("beyond the neighbour cutoff"), std::string::npos) << msg;
@@ -494,36 +493,36 @@ TEST_P(HydroBadInputs, GiveAClearError)
 INSTANTIATE_TEST_SUITE_P(
     Hydro, HydroBadInputs,
     ::testing::Values(
-        BadHydro{"gamma", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro gamma 1"},
+        BadHydro{"gamma", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass gamma 1"},
                  "gamma must be > 1"},
-        BadHydro{"av_alpha", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro av_alpha -1"},
+        BadHydro{"av_alpha", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass av_alpha -1"},
                  "av_alpha must be >= 0"},
-        BadHydro{"av_beta", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro av_beta -1"},
+        BadHydro{"av_beta", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass av_beta -1"},
                  "av_beta must be >= 0"},
         BadHydro{"courant_force", {"fix f all hypdiff/fluid integrate yes courant_force 0"},
                  "courant_force must be > 0"},
         BadHydro{"respa",
-                 {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro", "pair_coeff * *",
+                 {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass", "pair_coeff * *",
                   "set group all d_u 1", "run_style respa 2 2", "run 0"},
                  "does not support run_style respa"},
-        BadHydro{"courant", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro courant 0"},
+        BadHydro{"courant", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass courant 0"},
                  "courant must be > 0"},
-        BadHydro{"av_switch", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro av_switch cullen"},
+        BadHydro{"av_switch", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass av_switch cullen"},
                  "av_switch: unknown value 'cullen' (allowed: balsara, none, gasoline2)"},
-        BadHydro{"av_alpha_max", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro av_alpha_max 0"},
-                 "av_alpha_max must be > 0 and finite, is 0"},
-        BadHydro{"av_decay", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro av_decay -0.1"},
-                 "av_decay must be > 0 and finite, is -0.1"},
-        BadHydro{"gasoline2_before_fluid", {"pair_style hypdiff/hydro av_switch gasoline2"},
+        BadHydro{"av_alpha_max", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass av_alpha_max 0"},
+                 "av_alpha_max must be > 0, got 0"},
+        BadHydro{"av_decay", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass av_decay -0.1"},
+                 "av_decay must be > 0, got -0.1"},
+        BadHydro{"gasoline2_before_fluid", {"pair_style hypdiff/hydro recon no density mass av_switch gasoline2"},
                  "av_switch gasoline2: define fix hypdiff/fluid before the pair style"},
-        BadHydro{"unknown_keyword", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro viscosity 1"},
-                 "gamma, av_alpha, av_beta, balsara, recon, courant"},
+        BadHydro{"unknown_keyword", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass viscosity 1"},
+                 "gamma, av_alpha, av_beta, av_switch, av_soft, av_alpha_max, av_decay, recon, courant"},
         BadHydro{"static_hydro",
-                 {"fix f all hypdiff/fluid static yes", "pair_style hypdiff/hydro", "pair_coeff * *",
+                 {"fix f all hypdiff/fluid static yes", "pair_style hypdiff/hydro recon no density mass", "pair_coeff * *",
                   "set group all d_u 1", "run 0"},
                  "needs moving particles"},
         BadHydro{"hydro_without_integrate",
-                 {"fix f all hypdiff/fluid", "pair_style hypdiff/hydro", "pair_coeff * *",
+                 {"fix f all hypdiff/fluid", "pair_style hypdiff/hydro recon no density mass", "pair_coeff * *",
                   "set group all d_u 1", "fix nve all nve", "run 0"},
                  "needs fix hypdiff/fluid integrate yes"},
         BadHydro{"integrate_static", {"fix f all hypdiff/fluid static yes integrate yes"},
@@ -534,11 +533,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "hold u: group 'nosuchgroup' does not exist"},
         BadHydro{"hold_needs_integrate", {"fix f all hypdiff/fluid hold u all"}, "hold needs integrate yes"},
         BadHydro{"hold_field",
-                 {"fix f all hypdiff/fluid integrate yes hold B all", "pair_style hypdiff/hydro", "pair_coeff * *",
+                 {"fix f all hypdiff/fluid integrate yes hold B all", "pair_style hypdiff/hydro recon no density mass", "pair_coeff * *",
                   "set group all d_u 1", "run 0"},
                  "hold B: not a field this fluid evolves (declared: u)"},
         BadHydro{"u_zero",
-                 {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro", "pair_coeff * *",
+                 {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass", "pair_coeff * *",
                   "set group all d_u 1", "set atom 77 d_u 0", "run 0"},
                  "atom 77 needs u > 0"}),
     [](const auto &info) { return std::string(info.param.name); });
@@ -556,7 +555,7 @@ std::vector<std::string> shear_gas(const std::string &pair_extra)
   return {"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
           "fix m all property/atom rmass ghost yes", "read_data " + GLASS, "set group all mass 1.0",
           "neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "fix fl all hypdiff/fluid integrate yes",
-          "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 gradient lesph recon yes cutoff auto 1.6 " +
+          "pair_style hypdiff/hydro density mass kernel wendland/c4 neighbors 64 gradient lesph recon yes cutoff auto 1.6 " +
               pair_extra,
           "pair_coeff * *", "variable u0 atom 1.0+0.5*sin(2*PI*x/lx)*cos(2*PI*y/ly)", "set group all d_u v_u0",
           "variable vx0 atom 0.3*sin(2*PI*y/ly)", "velocity all set v_vx0 0 0"};

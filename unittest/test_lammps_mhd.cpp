@@ -29,7 +29,7 @@ void mhd_scene(Lmp &l, const std::string &pair_args, const std::string &fluid_ar
   read_glass(l);
   l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes",
           "fix fl all hypdiff/fluid " + fluid_args,
-          "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 cutoff auto 1.6 mhd yes " + pair_args,
+          "pair_style hypdiff/hydro recon no density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6 mhd yes " + pair_args,
           "pair_coeff * *", "variable u0 atom 1.0+0.3*sin(2*PI*x/10)", "set group all d_u v_u0",
           "variable vx0 atom 0.3*sin(2*PI*y/10)", "variable vy0 atom 0.2*cos(2*PI*z/10)",
           "velocity all set v_vx0 v_vy0 0",
@@ -171,13 +171,13 @@ TEST(MHD, FieldsDeclaredOnlyWithMHD)
   // a hydro scene declares no B and no psi (and no KDK copies of them)
   Lmp l;
   read_glass(l);
-  l.cmds({"fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro neighbors 64", "pair_coeff * *"});
+  l.cmds({"fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass neighbors 64", "pair_coeff * *"});
   int flag, cols;
   EXPECT_LT(l.lmp->atom->find_custom("B", flag, cols), 0);
   EXPECT_LT(l.lmp->atom->find_custom("psi", flag, cols), 0);
   EXPECT_EQ(l.lmp->modify->get_fix_by_id("fl_KDK_B"), nullptr);
   // mhd yes: B, psi and their copies; clean no: no psi
-  l.cmd("pair_style hypdiff/hydro neighbors 64 mhd yes clean no");
+  l.cmd("pair_style hypdiff/hydro recon no density mass neighbors 64 mhd yes clean no");
   EXPECT_GE(l.lmp->atom->find_custom("B", flag, cols), 0);
   EXPECT_EQ(cols, 3);
   EXPECT_LT(l.lmp->atom->find_custom("psi", flag, cols), 0);
@@ -189,7 +189,7 @@ TEST(MHD, UserDefinedFieldIsReused)
   // a d2_B defined before (e.g. before read_data, so that a data file carries it) is the evolved one
   Lmp l;
   read_glass(l, "fix mag all property/atom d2_B 3 ghost yes");
-  l.cmds({"fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro neighbors 64 mhd yes",
+  l.cmds({"fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass neighbors 64 mhd yes",
           "pair_coeff * *"});
   EXPECT_EQ(l.lmp->modify->get_fix_by_id("fl_B"), nullptr);
   EXPECT_NE(l.lmp->modify->get_fix_by_id("fl_KDK_B"), nullptr);
@@ -223,7 +223,7 @@ TEST(MHD, FieldReadFromADataFile)
   Lmp l;
   l.cmds({"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
           "fix mag all property/atom d2_B 3 ghost yes", "read_data " + file + " fix mag NULL mag",
-          "fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro neighbors 64 mhd yes",
+          "fix fl all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass neighbors 64 mhd yes",
           "pair_coeff * *", "set group all d_u 1.0", "variable dby atom abs(d2_B[2]-0.1*x)",
           "compute err all reduce max v_dby", "variable dbx atom abs(d2_B[1]-0.5)",
           "compute errx all reduce max v_dbx", "thermo_style custom step c_err c_errx", "run 0 post no"});
@@ -319,7 +319,7 @@ TEST(MHD, NonFiniteFieldIsReportedOnItsAtom)
   for (const bool diffusion : {false, true}) {
     std::vector<std::string> setup = {"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
                                       "read_data " + GLASS, "fix fl all hypdiff/fluid integrate yes",
-                                      "pair_style hypdiff/hydro neighbors 64 mhd yes", "pair_coeff * *",
+                                      "pair_style hypdiff/hydro recon no density mass neighbors 64 mhd yes", "pair_coeff * *",
                                       "set group all d_u 1.0", "set group all d2_B[1] 0.5"};
     if (diffusion)
       setup = {"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p", "read_data " + GLASS,
@@ -342,26 +342,26 @@ TEST(MHD, BadInputs)
     std::string expect;
   };
   const std::vector<Bad> cases = {
-      {base, {"pair_style hypdiff/hydro mhd yes"}, "define fix hypdiff/fluid before"},
-      {base, {"fix fl all hypdiff/fluid", "pair_style hypdiff/hydro mhd yes"}, "integrate yes"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd maybe"}, "mhd"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes clean 2"}, "clean"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes clean_sigma -1"}, "clean_sigma"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes clean_sigma nan"}, "clean_sigma"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes resist_alpha -0.5"}, "resist_alpha"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes resist_alpha inf"}, "resist_alpha"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes resist_speed sound"}, "allowed: cross, fast"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes tensile sometimes"}, "tensile"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes mhd_energy kernel"}, "mhd_energy: unknown value 'kernel' (allowed: exact, gdsph)"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes clean_sigma"}, "clean_sigma"},
-      {with_fluid, {"pair_style hypdiff/hydro mhd yes bogus 1"}, "resist_speed"},
+      {base, {"pair_style hypdiff/hydro recon no density mass mhd yes"}, "define fix hypdiff/fluid before"},
+      {base, {"fix fl all hypdiff/fluid", "pair_style hypdiff/hydro recon no density mass mhd yes"}, "integrate yes"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd maybe"}, "mhd"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes clean 2"}, "clean"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes clean_sigma -1"}, "clean_sigma"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes clean_sigma nan"}, "clean_sigma"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes resist_alpha -0.5"}, "resist_alpha"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes resist_alpha inf"}, "resist_alpha"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes resist_speed sound"}, "allowed: cross, fast"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes tensile sometimes"}, "tensile"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes mhd_energy kernel"}, "mhd_energy: unknown value 'kernel' (allowed: exact, gdsph)"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes clean_sigma"}, "clean_sigma"},
+      {with_fluid, {"pair_style hypdiff/hydro recon no density mass mhd yes bogus 1"}, "resist_speed"},
       // a d2_B of the wrong shape
       {{"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
         "fix mag all property/atom d_B", "read_data " + GLASS, "fix fl all hypdiff/fluid integrate yes"},
-       {"pair_style hypdiff/hydro mhd yes"}, "d2_B"},
+       {"pair_style hypdiff/hydro recon no density mass mhd yes"}, "d2_B"},
       // the divergence diagnostic without MHD
       {with_fluid,
-       {"pair_style hypdiff/hydro neighbors 64", "pair_coeff * *", "set group all d_u 1",
+       {"pair_style hypdiff/hydro recon no density mass neighbors 64", "pair_coeff * *", "set group all d_u 1",
         "compute dv all hypdiff/atom divb", "dump d all custom 1 /dev/null c_dv", "run 0 post no"},
        "mhd yes"},
   };
@@ -434,7 +434,7 @@ std::vector<std::string> bad_value_scene(const std::string &pair_extra, bool rma
   for (const std::string &c :
        {"read_data " + GLASS, std::string(rmass ? "set group all mass 1.0" : "mass 1 1.0"), std::string("neighbor 0.5 bin"),
         std::string("neigh_modify every 1 delay 0 check yes"), std::string("fix fl all hypdiff/fluid integrate yes"),
-        "pair_style hypdiff/hydro kernel wendland/c4 neighbors 64 gradient lesph recon yes mhd yes cutoff auto 1.6 " +
+        "pair_style hypdiff/hydro density mass kernel wendland/c4 neighbors 64 gradient lesph recon yes mhd yes cutoff auto 1.6 " +
             pair_extra,
         std::string("pair_coeff * *"), std::string("variable u0 atom 1.0+0.5*sin(2*PI*x/lx)*cos(2*PI*y/ly)"),
         std::string("set group all d_u v_u0"), std::string("variable vx0 atom 0.3*sin(2*PI*y/ly)"),

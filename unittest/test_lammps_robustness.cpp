@@ -34,7 +34,7 @@ std::vector<std::string> hydro_commands(const std::vector<std::string> &pair,
   return c;
 }
 
-const std::string HYDRO_ARGS = "kernel wendland/c4 neighbors 64 cutoff auto 1.6";
+const std::string HYDRO_ARGS = "recon no density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6";
 const std::string HYDRO_PAIR = "pair_style hypdiff/hydro " + HYDRO_ARGS;
 const std::vector<std::string> HYDRO = {HYDRO_PAIR, "pair_coeff * *"};
 const std::vector<std::string> MHD = {HYDRO_PAIR + " mhd yes", "pair_coeff * *"};
