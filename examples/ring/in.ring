@@ -45,13 +45,13 @@ set group all d_u v_uinit
 set group all d2_B[1] v_bx
 set group all d2_B[2] v_by
 
-if "${alpha} < 0" then "variable akw string ''" else "variable akw string 'alpha ${alpha}'"
+if "${alpha} < 0" then "variable akw string ''" else "variable akw string 'diss_alpha ${alpha}'"
 if "${mode} == parabolic" then &
   "fix diff all hypdiff/diffusion kappa_par ${kappa} kappa_perp 0 mode parabolic align field B recon ${recon} dtensor ${dtensor} courant ${courant} courant_parabolic ${cpar} ${akw} ${fextra}" &
 else &
   "fix diff all hypdiff/diffusion kappa_par ${kappa} kappa_perp 0 tau ${tau} align field B recon ${recon} dtensor ${dtensor} courant ${courant} courant_parabolic ${cpar} ${akw} ${fextra}"
-if "${mode} == parabolic" then "compute err all hypdiff/error u ring kappa ${kappa} model parabolic images 1" &
-  else "compute err all hypdiff/error u ring kappa ${kappa} tau ${tau} images 1"
+if "${mode} == parabolic" then "compute err all hypdiff/error u ring kappa_par ${kappa} mode parabolic images 1" &
+  else "compute err all hypdiff/error u ring kappa_par ${kappa} tau ${tau} images 1"
 # heat outside the annulus, as a fraction of the initial excess (prototype-findings §3.2)
 variable outside atom "((v_r <= 0.5) || (v_r >= 0.7))*mass*(d_u - 10.0)"
 compute outside all reduce sum v_outside

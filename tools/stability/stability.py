@@ -153,7 +153,7 @@ def ts_sound(tend, courant=0.3, gamma=5.0 / 3.0):
 
 N = 16
 PULSE = pulse()
-PULSE_ERR = "compute err all hypdiff/error u pulse kappa {k} {model} sigma0 0.1 center 0.5 0.5 0.5\n"
+PULSE_ERR = "compute err all hypdiff/error u pulse kappa_par {k} {model} sigma0 0.1 center 0.5 0.5 0.5\n"
 L1 = " L1=$(c_err[1]:%.6e)"
 DUMPS = os.path.join(OUT, "dumps")
 
@@ -174,14 +174,14 @@ for tau in (1e-5, 1e-8):
         name=f"1 stiff tau={tau:g}", tau=tau,
         what="Gaussian pulse, kappa 0.01 along x, vdiss kappa (the default), fixed dt = 0.3 h/c_s,max to t = 1.5",
         fix=f"kappa_par 0.01 kappa_perp 0 tau {tau!r} align fixed 1 0 0 recon yes",
-        computes=PULSE_ERR.format(k=0.01, model="model parabolic"), print1=L1,
+        computes=PULSE_ERR.format(k=0.01, model="mode parabolic"), print1=L1,
         timestep=ts_sound(1.5), dump=os.path.join(DUMPS, f"stiff_{tau:g}.dump"),
         compare="1 parabolic ref", l1_ref="1 parabolic ref"))
 CASES.append(base(
     name="1 parabolic ref", tau=0.0,
     what="reference for 1: mode parabolic, alpha 1 (same Eq. 12 dissipation), same dt",
     fix="kappa_par 0.01 kappa_perp 0 mode parabolic alpha 1 align fixed 1 0 0 recon yes",
-    computes=PULSE_ERR.format(k=0.01, model="model parabolic"), print1=L1,
+    computes=PULSE_ERR.format(k=0.01, model="mode parabolic"), print1=L1,
     timestep=ts_sound(1.5), dump=os.path.join(DUMPS, "parabolic_ref.dump")))
 
 # 2. Paper 1's speed reading (vdiss signal) in the same stiff case: expected to blow up
@@ -344,7 +344,7 @@ for grad in ("lesph", "sph"):
         gradient=grad, u="1.0e-3+(1.0e3-1.0e-3)*(x>=0.5)", tend=0.06, **HYDRO))
 CASES.append(base(
     name="H1 isobaric contact, hydro, lesph, density mass",
-    what="as H1 lesph with density mass (the hydro's default mass sum); positive since vdiss kappa "
+    what="as H1 lesph with density mass (the mass sum; number is the default of every hypdiff style); positive since vdiss kappa "
          "(issue 21: the Eq. 11 term no longer floods the dilute side)",
     u="1.0e-3+(1.0-1.0e-3)*(x>=0.5)", tend=0.5, density="mass", **HYDRO))
 CASES.append(base(
@@ -417,7 +417,7 @@ CASES.append(base(
     what="mode parabolic (alpha 0), pulse along x, courant_parabolic 0.1 (default), dtreset, "
          "t ~ 1.5 (25 steps)",
     fix="kappa_par 0.01 kappa_perp 0 mode parabolic align fixed 1 0 0 courant_parabolic 0.1 dtreset yes",
-    computes=PULSE_ERR.format(k=0.01, model="model parabolic"), print1=L1,
+    computes=PULSE_ERR.format(k=0.01, model="mode parabolic"), print1=L1,
     timestep=ts_dtreset(25)))
 CASES.append(base(
     name="11 parabolic C_par=2 (too large)", tau=0.0, expect_fail=True,

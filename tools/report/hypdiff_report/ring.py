@@ -83,7 +83,7 @@ def section(rep):
     # D_i vs Dbar
     own = rep.sel("ring", dtensor="own", nngb=64, tau=rt, **best)
     if own:
-        rep.w("### Pair-averaged tensor D̄ij (`dtensor pair`) versus D_i (`dtensor own`), LESPH + recon")
+        rep.w("### Pair-averaged tensor D̄ij (`dtensor harmonic`) versus D_i (`dtensor own`), LESPH + recon")
         rep.w()
         diffusion.compare_table(rep, "ring", "dtensor", "dtensor", ("pair", "own"), Ns_of(own), extra,
                                 nngb=64, tau=rt, **best)
