@@ -7,7 +7,7 @@ variable glass    index ../glass/glass_16.data   # unit-spacing periodic tile (1
 variable N        index 64           # particles across [-1,1] (a multiple of 16)
 variable gradient index lesph        # sph | lesph
 variable recon    index yes
-variable dtensor  index pair         # pair: (D_i + D_j)/2 (Eq. 8), own: D_i
+variable dtensor  index harmonic     # harmonic: the pair conductance (Eq. 8), mean, own: D_i
 variable nngb     index 64
 variable kappa    index 0.01
 variable tau      index 0.1

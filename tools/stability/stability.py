@@ -179,8 +179,8 @@ for tau in (1e-5, 1e-8):
         compare="1 parabolic ref", l1_ref="1 parabolic ref"))
 CASES.append(base(
     name="1 parabolic ref", tau=0.0,
-    what="reference for 1: mode parabolic, alpha 1 (same Eq. 12 dissipation), same dt",
-    fix="kappa_par 0.01 kappa_perp 0 mode parabolic alpha 1 align fixed 1 0 0 recon yes",
+    what="reference for 1: mode parabolic, diss_alpha 1 (same Eq. 12 dissipation), same dt",
+    fix="kappa_par 0.01 kappa_perp 0 mode parabolic diss_alpha 1 align fixed 1 0 0 recon yes",
     computes=PULSE_ERR.format(k=0.01, model="mode parabolic"), print1=L1,
     timestep=ts_sound(1.5), dump=os.path.join(DUMPS, "parabolic_ref.dump")))
 
@@ -212,7 +212,7 @@ CASES.append(base(
     fix="kappa_par v_kap tau 1e-8 align isotropic recon yes dtreset yes",
     thermo0="c_kmax", print0=" kmax=$(c_kmax:%.17e)",
     timestep=ts_dtreset(200), check_dt="kappa_var"))
-for dten in ("pair", "own"):
+for dten in ("harmonic", "own"):
     CASES.append(base(
         name=f"4w kappa 1e-5..1e5, tau=1e-3, dtensor {dten}", tau=1e-3, ext_tol=None, group="wave",
         what="as the row above with tau 1e-3 (t < tau where kappa is large: wave regime), "
@@ -223,7 +223,7 @@ for dten in ("pair", "own"):
         fix=f"kappa_par v_kap tau 1e-3 align isotropic recon yes dtensor {dten} dtreset yes",
         thermo0="c_kmax", print0=" kmax=$(c_kmax:%.17e)", every=5,
         timestep=ts_dtreset(600), amp_ref=(1000.0, 0.5, 1e-3, "kappa_decades")))
-for dten in ("pair", "own"):
+for dten in ("harmonic", "own"):
     CASES.append(base(
         name=f"4w kappa jump 1e10, tau=1e-3, dtensor {dten}", tau=1e-3, ext_tol=None, group="wave",
         what="kappa = 1e-5 (x < 1/2) | 1e5 (x >= 1/2), otherwise as the rows above: "

@@ -45,7 +45,7 @@ def cost(p):
 def plan(mode):
     S = SETTINGS[mode]
     rt, rt10 = taus()
-    hyp = dict(dtensor="pair", nngb=64, tau=rt, mode="hyperbolic")
+    hyp = dict(dtensor="harmonic", nngb=64, tau=rt, mode="hyperbolic")
     runs = diffusion.variant_runs("ring", S["N"], VARIANTS if mode != "smoke" else [BEST], **hyp)
     runs += diffusion.variant_runs("ring", S["N_best_extra"], [BEST], **hyp)
     runs += diffusion.variant_runs("ring", S["dtensor_N"], [BEST], **dict(hyp, dtensor="own"))
@@ -64,7 +64,7 @@ def section(rep):
           "`outside` = heat outside 0.5 < r < 0.7 as a fraction of the initial excess (exact: 0)."
           % (d["kappa"], rt, d["tend"], d["courant"]))
     rep.w()
-    base = dict(mode="hyperbolic", dtensor="pair", nngb=64, tau=rt)
+    base = dict(mode="hyperbolic", dtensor="harmonic", nngb=64, tau=rt)
     best = dict(gradient=BEST[0], recon=BEST[1], mode="hyperbolic")
     Ns = sorted({int(r["params"]["N"]) for r in rep.sel("ring", scan=False)})
     extra = [("outside", "outside", "%.4f"), ("dE_rel", "dE/E", "%.1e")]
@@ -85,23 +85,23 @@ def section(rep):
     if own:
         rep.w("### Pair-averaged tensor D̄ij (`dtensor harmonic`) versus D_i (`dtensor own`), LESPH + recon")
         rep.w()
-        diffusion.compare_table(rep, "ring", "dtensor", "dtensor", ("pair", "own"), Ns_of(own), extra,
+        diffusion.compare_table(rep, "ring", "dtensor", "dtensor", ("harmonic", "own"), Ns_of(own), extra,
                                 nngb=64, tau=rt, **best)
     # neighbours
-    nn = [r for r in rep.sel("ring", dtensor="pair", tau=rt, **best) if r["params"]["nngb"] != "64"]
+    nn = [r for r in rep.sel("ring", dtensor="harmonic", tau=rt, **best) if r["params"]["nngb"] != "64"]
     if nn:
         rep.w("### Neighbour number, LESPH + recon")
         rep.w()
         diffusion.compare_table(rep, "ring", "neighbours", "nngb", diffusion.NNGB_SET, Ns_of(nn), extra,
-                                dtensor="pair", tau=rt, **best)
+                                dtensor="harmonic", tau=rt, **best)
     # tau x 10
-    t10 = rep.sel("ring", dtensor="pair", nngb=64, tau=rt10, **best)
+    t10 = rep.sel("ring", dtensor="harmonic", nngb=64, tau=rt10, **best)
     if t10:
         rep.w("### tau = %s versus 10 tau = %s, LESPH + recon (exact: the hyperbolic solution at "
               "each tau, signal front at arc length v t)" % (rt, rt10))
         rep.w()
         diffusion.compare_table(rep, "ring", "tau", "tau", (rt, rt10), Ns_of(t10), extra,
-                                dtensor="pair", nngb=64, **best)
+                                dtensor="harmonic", nngb=64, **best)
     # parabolic
     if par_all:
         diffusion.baseline_section(rep, "ring", par_all, base, extra, "pair tensor, 64 neighbours")
@@ -141,7 +141,7 @@ def findings(rep, base, slopes, rt):
                      "so the undershoot is %.2e." % (worst["umin"], worst["tag"], max(10.0 - worst["umin"], 0.0)))
         for r in diffusion.par_runs(rep, "ring"):
             h = rep.one("ring", N=r["params"]["N"], gradient=BEST[0], recon=BEST[1], mode="hyperbolic",
-                        dtensor="pair", nngb=64, tau=rt)
+                        dtensor="harmonic", nngb=64, tau=rt)
             if rep.ok(h) and rep.ok(r):
                 facts.append("- N = %s, LESPH + recon: heat outside the annulus hyperbolic %.4f, "
                              "parabolic %.4f; umin hyperbolic %.5f, parabolic %.5f." % (
@@ -151,9 +151,9 @@ def findings(rep, base, slopes, rt):
     # D_i against D̄ij and 32 against 64 neighbours, LESPH + recon: (selection, the two runs' settings,
     # the text)
     for sel, (ka, kb), text in (
-            (dict(dtensor="own"), (dict(dtensor="pair", nngb=64), dict(dtensor="own", nngb=64)),
+            (dict(dtensor="own"), (dict(dtensor="harmonic", nngb=64), dict(dtensor="own", nngb=64)),
              ("- N = %d: L1 with D̄ij %.3e, with D_i %.3e (%s by %.2f %%).", "D̄ij better", "D_i better")),
-            (dict(nngb=32), (dict(dtensor="pair", nngb=32), dict(dtensor="pair", nngb=64)),
+            (dict(nngb=32), (dict(dtensor="harmonic", nngb=32), dict(dtensor="harmonic", nngb=64)),
              ("- N = %d, LESPH + recon: L1 with 32 neighbours %.3e, with 64 %.3e (%s by %.1f %%).",
               "32 better", "64 better"))):
         for N in sorted({int(r["params"]["N"]) for r in rep.sel("ring", **sel)}):
