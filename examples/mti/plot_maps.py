@@ -70,7 +70,6 @@ def main():
     times = [float(t) for t in args.times.split(",")]
     runs = [read_dump(d) for d in args.dumps]
     fig, axs = plt.subplots(len(runs), len(times), figsize=(2.6 * len(times), 4.4 * len(runs)), squeeze=False)
-    vmax = None
     for r, frames in enumerate(runs):
         label = args.label[r] if r < len(args.label) else os.path.basename(args.dumps[r]).replace(".maps.dump", "")
         for c, tb in enumerate(times):
@@ -86,17 +85,20 @@ def main():
             qm = grid_mean(x, z, T, xe, ze)
             if args.what == "dT":
                 qm = qm - qm.mean(axis=0, keepdims=True)
-            if vmax is None and args.what == "dT":
+            if args.what == "dT":
+                # each panel on its own scale (the mode grows by orders of magnitude), given in its title
                 vmax = max(np.percentile(np.abs(qm), 99), 1e-12)
-            im = ax.pcolormesh(xe, ze, qm.T, cmap="RdBu_r", shading="flat",
-                               vmin=-vmax if args.what == "dT" else None, vmax=vmax if args.what == "dT" else None)
+            shown = qm / vmax if args.what == "dT" else qm
+            im = ax.pcolormesh(xe, ze, shown.T, cmap="RdBu_r", shading="flat",
+                               vmin=-1.0 if args.what == "dT" else None, vmax=1.0 if args.what == "dT" else None)
             bx = grid_mean(x, z, f["d2_B[1]"][up], xe, ze)
             bz = grid_mean(x, z, f["d2_B[3]"][up], xe, ze)
             xc, zc = 0.5 * (xe[1:] + xe[:-1]), 0.5 * (ze[1:] + ze[:-1])
             ax.streamplot(xc, zc, bx.T, bz.T, color="k", linewidth=0.5, density=0.8, arrowsize=0.4)
             for zz in (0.5 * L, 1.5 * L):
                 ax.axhline(zz, color="0.5", lw=0.6, ls=":")
-            ax.set_title(f"{label}\nt = {t / TBUOY:.2f} t_buoy", fontsize=8)
+            scale = f", colour ±{vmax:.1e}" if args.what == "dT" else ""
+            ax.set_title(f"{label}\nt = {t / TBUOY:.2f} t_buoy{scale}", fontsize=7)
             ax.set_xlim(0, L)
             ax.set_ylim(0, 2 * L)
             ax.set_aspect("equal")
@@ -104,7 +106,7 @@ def main():
             if c == len(times) - 1:
                 cb = fig.colorbar(im, ax=ax, fraction=0.08)
                 cb.ax.tick_params(labelsize=6)
-                cb.set_label("T - <T>_x(z)" if args.what == "dT" else "T", fontsize=7)
+                cb.set_label("(T - <T>_x(z)) / panel scale" if args.what == "dT" else "T", fontsize=7)
     fig.tight_layout()
     os.makedirs(os.path.dirname(os.path.abspath(args.png)), exist_ok=True)
     fig.savefig(args.png, dpi=120)

@@ -681,6 +681,16 @@ def selftest(n=120, verbose=True):
     Xe = expm(M.toarray() * TBUOY) @ x0
     err = np.max(np.abs(X[:, 0] - Xe)) / np.max(np.abs(Xe))
     check("eigen-decomposition = expm for the velocity seed (one t_buoy)", f"{err:.1e}", err < 1e-7)
+    # case 2's seed: b(0) = k eps c_s0 t_buoy (in.mti's dB_z = k B0 eps c_s0/sigma), and it is nearer
+    # the growing mode than the velocity seed (a grows more over one t_buoy)
+    xf = seed_full(st, gr, off, 1e-2)
+    Xf, *_ = evolve(M, xf, [0.0, TBUOY])
+    af, bf = diagnostics(st, gr, off, Xf)[:2]
+    av = diagnostics(st, gr, off, X)[0]
+    bexp = st.k * 1e-2 * CS0 * TBUOY
+    check("case 2 seed: b(0) = k eps c_s0 t_buoy, and a grows more than the velocity seed's in 1 t_buoy",
+          f"b(0) {bf[0]:.6f} vs {bexp:.6f}; a(1)/a(0) {af[1] / af[0]:.3f} vs {av[0] / 1e-2:.3f}",
+          abs(bf[0] / bexp - 1.0) < 1e-9 and af[1] / af[0] > av[0] / 1e-2)
     return out
 
 

@@ -15,7 +15,7 @@ to compare with the MTI's growth 2 sigma t_buoy = 1.676 (tools/mti/mti_eigen.py)
 MTI-equivalent --tmti t_buoy (T_box = T_MTI lambda_box L^-1 c_s0 = 12.9 lambda_box T_MTI).
 
   /usr/bin/python3 tools/report/dissipation_budget.py [--lmp build/lmp] [--per-lambda 16,32,64]
-      [--ngb 64,128] [--variants sph:no,sph:yes,lesph:no,lesph:yes] [--visc "balsara yes;balsara no"]
+      [--ngb 64,128] [--variants sph:no,sph:yes,lesph:no,lesph:yes] [--visc "av_switch balsara;av_switch none"]
       [--tmti 0.5] [--amp 0.01] [--jobs 1] [--out DIR] [--reuse] [--publish]
 """
 import argparse
@@ -119,7 +119,7 @@ def main():
     ap.add_argument("--per-lambda", default="16,32,64")
     ap.add_argument("--ngb", default="64,128")
     ap.add_argument("--variants", default="sph:no,sph:yes,lesph:no,lesph:yes")
-    ap.add_argument("--visc", default="balsara yes;balsara no")
+    ap.add_argument("--visc", default="av_switch balsara;av_switch none;av_switch gasoline2")
     ap.add_argument("--tmti", type=float, default=0.5, help="run length in MTI t_buoy")
     ap.add_argument("--amp", type=float, default=1e-3,
                     help="shear amplitude in c_s (1e-3: the MTI seed's, so that the particles' shear "
