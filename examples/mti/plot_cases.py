@@ -60,19 +60,24 @@ def main():
         runs.append((preset, label or preset, load(hist)))
     tend = args.tend or max(d[-1, COL_T] for _, _, d in runs)
     ex = {p: exact(p, args.eps, tend) for p in sorted({p for p, _, _ in runs})}
-    times = [t for t in (0.0, 1.0, 2.0, 3.0, 4.0) if t <= tend + 1e-9]
+    times = [t for t in (0.0, 1.0, 2.0, 3.0, 4.0) if t <= tend + 0.05]
     print("| run | " + " | ".join(f"E_kin band at {t:g} t_b: run / exact linear" for t in times)
-          + " | <B_z^2/B^2> at the end | t_end |")
-    print("|---|" + "---|" * (len(times) + 2))
+          + " | a(t_end)/a(1 t_b): run / exact | <B_z^2/B^2> at the end | t_end |")
+    print("|---|" + "---|" * (len(times) + 3))
     for preset, label, d in runs:
         te, ae, eke, bze = ex[preset]
         cells = []
         for t in times:
-            if t <= d[-1, COL_T] + 1e-6:
+            if t <= d[-1, COL_T] + 0.05:
                 cells.append(f"{np.interp(t, d[:, COL_T], d[:, COL_EK]):.2e} / {np.interp(t, te, eke):.2e}")
             else:
                 cells.append("—")
-        print(f"| {label} | " + " | ".join(cells) + f" | {d[-1, COL_BZ2]:.3f} | {d[-1, COL_T]:.2f} |")
+        growth = "—"
+        if d.shape[1] > COL_A and d[-1, COL_T] > 1.0:
+            g_run = d[-1, COL_A] / np.interp(1.0, d[:, COL_T], d[:, COL_A])
+            g_ex = np.interp(d[-1, COL_T], te, ae) / np.interp(1.0, te, ae)
+            growth = f"{g_run:+.2f} / {g_ex:.2f}"
+        print(f"| {label} | " + " | ".join(cells) + f" | {growth} | {d[-1, COL_BZ2]:.3f} | {d[-1, COL_T]:.2f} |")
     if args.png:
         import matplotlib
         matplotlib.use("Agg")
