@@ -117,7 +117,8 @@ def long_report(args):
             r["label"], r["nx"], 16 * r["nx"] * r["nx"] * 9 // 4, r["t_end"], r["core_s_per_tbuoy"], r["rate"],
             r["w1"], r["t_end"], abs(r["rate"] - theory) / theory, rr, re, r["e_end"] / r["e0"], r["bz2"],
             r["bz2_max"], r["dT"]))
-    lines += ["", "What the numbers mean: examples/mti/README.md (\"nx 32\" paragraphs)."]
+    lines += ["", "What the numbers mean: examples/mti/results/HISTORY.md (\"nx 32\" paragraphs; E_kin fits of the "
+              "velocity seed, superseded by the linear test of examples/mti/README.md)."]
     try:
         t = np.linspace(0, max(r["t_end"] for r in rows), 50)
         e1 = np.interp(1.0, rows[0]["d"][:, 0], rows[0]["d"][:, 2])
@@ -179,7 +180,7 @@ def main():
                                                     math.exp(theory * tend)))
     lines.append("")
     lines.append("What the numbers mean, and why the rate is not the linear one at these sizes: "
-                 "examples/mti/README.md.")
+                 "examples/mti/README.md (the linear test) and examples/mti/results/HISTORY.md.")
     try:
         import matplotlib
         matplotlib.use("Agg")
