@@ -195,6 +195,37 @@ def mti_linear(lmp, ex):
     print(f"MTI linear checks: {time.monotonic() - t0:.1f} s")
 
 
+def shear_restoring(lmp, ex):
+    """A shear wave v_z = 1e-3 c_s sin(2 pi x/L) in a uniform periodic box at rest (examples/noise, 16
+    particles per wavelength, 64 neighbours, ~10 s each; exact inviscid solution: no change). Plain SPH
+    with the viscosity off does not keep it: its projected amplitude changes sign within ~4.5 t_cross
+    and reaches about -0.5 by 7.5 (the sheared particle arrangement pushes back: the restoring force
+    that stops SPH's MTI mode, examples/mti/README.md), while LESPH + recon with the default viscosity
+    keeps 0.95 of it (tools/report/dissipation_budget.py has the full table)."""
+    t0 = time.monotonic()
+    folder = os.path.join(ex, "noise")
+    amp = {}
+    for name, kw in (("sph", dict(gradient="sph", recon="no", alpha=0, beta=0)),
+                     ("lesph_recon", dict(gradient="lesph", recon="yes"))):
+        out = tempfile.mkdtemp(prefix="hypdiff_shear_")
+        # in.noise's RESULT line is not key=value throughout: run it here, not through run()
+        cmd = [lmp, "-in", "in.noise", "-log", "none", "-echo", "none", "-screen", "none"]
+        for k, v in dict(nngb=64, seed=1e-3, tend=7.5, out=out, tag="t", **kw).items():
+            cmd += ["-var", k, str(v)]
+        p = subprocess.run(cmd, cwd=folder, capture_output=True, text=True)
+        if p.returncode != 0 or not os.path.exists(os.path.join(out, "t.txt")):
+            print(p.stdout[-3000:], p.stderr[-3000:])
+            raise SystemExit(f"FAIL: in.noise shear wave {name} did not finish")
+        d = np.loadtxt(os.path.join(out, "t.txt"), ndmin=2)
+        print(f"in.noise shear wave {name}: a(t_end)/a0 {d[-1, 10] / 1e-3:+.4f} at t = {d[-1, 0]:.3f} t_cross")
+        amp[name] = (d[-1, 10] / 1e-3, d[:, 10].min() / 1e-3)
+    # measured: SPH (no viscosity) a(7.5)/a0 -0.475; LESPH + recon 0.953, never below 0.952
+    check(amp["sph"][0] < -0.25, f"shear wave, SPH without viscosity: a(7.5 t_cross)/a0 {amp['sph'][0]:+.3f} < -0.25 "
+          "(the mode reverses: a restoring force, not damping)")
+    check(amp["lesph_recon"][1] > 0.9, f"shear wave, LESPH + recon: a/a0 stays above 0.9 (min {amp['lesph_recon'][1]:.3f})")
+    print(f"shear wave checks: {time.monotonic() - t0:.1f} s")
+
+
 def thermal_mode(lmp, ex):
     """The linear thermal (entropy) mode with hydro + conduction (examples/thermal_mode, issue 12 §2) at
     nlambda 64 (4096 particles), D/(h c_s) = 10, 0.3 e-folds, one run per method (~5 s in all): the
@@ -262,6 +293,7 @@ def main():
     mhd(lmp, ex)
     mti(lmp, ex)
     mti_linear(lmp, ex)
+    shear_restoring(lmp, ex)
     thermal_mode(lmp, ex)
     if failures:
         print(f"{len(failures)} check(s) failed")
