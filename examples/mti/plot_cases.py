@@ -14,15 +14,12 @@ stdout; the exact linear solution is linear: past <B_z^2/B^2> ~ 0.1 the run is n
 comparison is with saturation, not with the line.
 """
 import argparse
-import os
 import sys
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "tools", "mti"))
-import mti_eigen as me  # noqa: E402
 from fit_growth import load  # noqa: E402
+import linear_test  # noqa: E402
 from linear_test import finish_figure  # noqa: E402
 
 PRESETS = {
@@ -34,13 +31,10 @@ COL_T, COL_EK, COL_BZ2, COL_A = 0, 2, 4, 8
 
 
 def exact(preset, eps, tend, n=160):
+    """t, a, ekin, bz2 of the exact linear evolution of the preset's seed (linear_test.exact)."""
     p = PRESETS[preset]
-    st = me.Setup(taufac=p.get("taufac", 1.0), conduction=p.get("conduction", "aniso"), hold=p.get("hold", False))
-    M, gr, off = me.build(st, n)
-    x0 = me.seed_full(st, gr, off, eps) if p["seed"] == "full" else me.seed_velocity(st, gr, off, eps)
-    t = np.linspace(0.0, tend, int(round(tend / 0.01)) + 1)
-    X, *_ = me.evolve(M, x0, t * me.TBUOY)
-    a, b, th, ek, bz2 = me.diagnostics(st, gr, off, X)
+    t, a, b, ek, bz2 = linear_test.exact(p["seed"], eps, p.get("conduction", "aniso"), p.get("hold", False), tend, n,
+                                         taufac=p.get("taufac", 1.0))
     return t, a, ek, bz2
 
 
