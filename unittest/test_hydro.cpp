@@ -4,6 +4,7 @@
 ------------------------------------------------------------------------- */
 
 #include "hypdiff_hydro.h"
+#include "hypdiff_viscosity_ns.h"
 
 #include "gtest/gtest.h"
 
@@ -159,4 +160,103 @@ TEST(Courant, PairStep)
   EXPECT_NEAR(pair_courant_dt(0.4, 0.1, 1.0, 2.0, 0.0, 1.0, 2.0), 0.4 * 0.1 / 4.0, 1e-15);
   // approaching pairs get a smaller step
   EXPECT_LT(pair_courant_dt(0.4, 0.1, 1.0, 1.0, -1.0, 1.0, 2.0), pair_courant_dt(0.4, 0.1, 1.0, 1.0, 0.0, 1.0, 2.0));
+}
+
+// ---- the physical shear viscosity module (hypdiff_viscosity_ns.h) ----
+namespace {
+PairVisit random_visit(std::mt19937 &gen)
+{
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  PairVisit p;
+  p.rij = Vec3(U(gen), U(gen), U(gen));
+  p.r = p.rij.norm();
+  p.wi = -0.5 * (1.0 + 0.5 * U(gen)), p.wj = -0.5 * (1.0 + 0.5 * U(gen));    // kernel slopes < 0
+  p.gbar = (p.wi + p.wj) * p.rij, p.hbar = 1.0;
+  p.vij = Vec3(U(gen), U(gen), U(gen));
+  p.mi = 1 + 0.5 * U(gen), p.mj = 1 + 0.5 * U(gen), p.rhoi = 1 + 0.3 * U(gen), p.rhoj = 1 + 0.3 * U(gen);
+  return p;
+}
+}    // namespace
+
+TEST(ShearViscosity, PairConservesEnergyHeatsAndDamps)
+{
+  // v_ij.f_i + m_i du_i + m_j du_j = 0 for any pair (total energy exact with the pair terms), the
+  // heating is >= 0 on both sides, the force opposes v_ij, and the Gershgorin sums are the pair's
+  // coefficient m_j nu (1/rho_i + 1/rho_j) |F_ij| on each side
+  std::mt19937 gen(5);
+  ShearViscosity m;
+  m.nu = 0.3;
+  for (int trial = 0; trial < 500; ++trial) {
+    const PairVisit p = random_visit(gen);
+    PairTerms t;
+    double ai = 0.0, aj = 0.0;
+    m.pair(p, t, &ai, &aj);
+    EXPECT_NEAR(p.vij.dot(t.f_i) + p.mi * t.du_i + p.mj * t.du_j, 0.0, 1e-14);
+    EXPECT_GT(t.du_i, 0.0);
+    EXPECT_GT(t.du_j, 0.0);
+    EXPECT_LT(t.f_i.dot(p.vij), 0.0);
+    const double c = m.nu * (1.0 / p.rhoi + 1.0 / p.rhoj) * -(p.wi + p.wj);
+    EXPECT_NEAR(ai, p.mj * c, 1e-14);
+    EXPECT_NEAR(aj, p.mi * c, 1e-14);
+    // the force is that coefficient times v_ij, and linear in nu
+    EXPECT_NEAR((t.f_i + p.mi * p.mj * c * p.vij).norm(), 0.0, 1e-14);
+  }
+  // the step: lambda dt = min(2 courant, 0.8), no step limit without a sum
+  const double a = 2.5;
+  EXPECT_DOUBLE_EQ(m.step_limit(&a, 1.0, 0.4), 0.8 / 2.5);
+  EXPECT_DOUBLE_EQ(m.step_limit(&a, 1.0, 0.1), 0.2 / 2.5);
+  const double zero = 0.0;
+  EXPECT_TRUE(std::isinf(m.step_limit(&zero, 1.0, 0.4)));
+}
+
+TEST(ShearViscosity, BrookshawLaplacianOfASineOnALattice)
+{
+  // on a simple cubic lattice (spacing 1, V_j = 1) with a Gaussian W = exp(-r^2/h^2)/(pi^1.5 h^3)
+  // (W'/r = -2 W/h^2), the module's acceleration of v_z = sin(k x) is the kernel-smoothed
+  // Laplacian: 2 sum_j V_j (f_i - f_j) W'/r -> -(4/h^2) (1 - exp(-k^2 h^2/4)) sin(k x) in the
+  // continuum, which is -k^2 sin(k x) (1 - k^2 h^2/8 + ...): nu lap v to second order in k h.
+  // The lattice sum reproduces the continuum operator (h = 1.5 spacings) to 1e-4, and the
+  // smoothing error at k h = 0.5 is the predicted -3.05 %.
+  const double h = 1.5, k = 0.5 / h, nu = 1.0;
+  ShearViscosity m;
+  m.nu = nu;
+  const double x0 = 0.3;    // the particle i at (x0, 0, 0)
+  Vec3 f = Vec3::Zero();
+  double acc = 0.0, acc_j = 0.0;
+  const int n = static_cast<int>(std::ceil(4.0 * h));
+  for (int a = -n; a <= n; ++a)
+    for (int b = -n; b <= n; ++b)
+      for (int c = -n; c <= n; ++c) {
+        if (!a && !b && !c) continue;
+        PairVisit p;
+        p.rij = Vec3(-a, -b, -c);    // x_i - x_j
+        p.r = p.rij.norm();
+        const double W = std::exp(-p.r * p.r / (h * h)) / (std::pow(M_PI, 1.5) * h * h * h);
+        p.wi = p.wj = 0.5 * (-2.0 / (h * h)) * W;    // W'(r)/(2r)
+        p.vij = Vec3(0.0, 0.0, std::sin(k * x0) - std::sin(k * (x0 + a)));
+        p.mi = p.mj = p.rhoi = p.rhoj = 1.0;
+        PairTerms t;
+        m.pair(p, t, &acc, &acc_j);
+        f += t.f_i;
+      }
+  const double exact = -nu * k * k * std::sin(k * x0);
+  const double smoothed = -nu * (4.0 / (h * h)) * (1.0 - std::exp(-k * k * h * h / 4.0)) * std::sin(k * x0);
+  std::printf("[ MEASURE  ] Brookshaw Laplacian of sin(kx), k h = 0.5: %.6e, smoothed continuum %.6e, exact "
+              "%.6e (%.2f %%)\n", f(2), smoothed, exact, 100.0 * (f(2) / exact - 1.0));
+  EXPECT_NEAR(f(2) / smoothed, 1.0, 1e-4);
+  EXPECT_NEAR(f(2) / exact, 1.0 - 0.0305, 1e-3);
+  EXPECT_NEAR(f(0), 0.0, 1e-14);
+}
+
+TEST(Modules, NoModuleAddsNothing)
+{
+  std::mt19937 gen(7);
+  const PairVisit p = random_visit(gen);
+  PairTerms t;
+  NoModule().pair(p, t, nullptr, nullptr);
+  EXPECT_EQ(t.f_i.norm(), 0.0);
+  EXPECT_EQ(t.du_i, 0.0);
+  EXPECT_EQ(t.du_j, 0.0);
+  EXPECT_EQ(NoModule::NACC, 0);
+  EXPECT_TRUE(std::isinf(NoModule().step_limit(nullptr, 1.0, 0.4)));
 }

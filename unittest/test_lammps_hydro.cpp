@@ -103,7 +103,9 @@ INSTANTIATE_TEST_SUITE_P(Hydro, HydroConservation,
                                            HydroCase{"lesph", "gradient lesph"},
                                            HydroCase{"lesph_recon", "gradient lesph recon yes"},
                                            HydroCase{"sph_no_balsara", "gradient sph av_switch none"},
-                                           HydroCase{"lesph_recon_gasoline2", "gradient lesph recon yes av_switch gasoline2"}),
+                                           HydroCase{"lesph_recon_gasoline2", "gradient lesph recon yes av_switch gasoline2"},
+                                           HydroCase{"lesph_recon_nu", "gradient lesph recon yes nu 0.2"},
+                                           HydroCase{"gdsph_nu", "gradient sph nu 0.2"}),
                          [](const auto &info) { return std::string(info.param.name); });
 
 // av_switch none is the older balsara no (the same pair terms, to the bit); av_switch balsara the
@@ -474,6 +476,78 @@ TEST(Hydro, CutoffGrowthRefusedWithForeignListsThenClearError)
   std::printf("%s\n", msg.c_str());
 }
 
+// ---- the physical shear viscosity module (nu, hypdiff_viscosity_ns.h) ----
+
+// nu 0 is no module: the loop instance without it, the same forces and rates to the bit as a
+// pair style without the keyword; nu > 0 changes them
+TEST(ShearViscosity, NuZeroIsTheHydroWithoutTheModule)
+{
+  auto forces = [](const std::string &args) {
+    Lmp l;
+    hydro_scene(l, "gradient lesph recon yes " + args, "1.0+0.5*sin(2*PI*x/10)");
+    l.cmd("run 5 post no");
+    std::vector<double> out;
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+      for (int d = 0; d < 3; ++d) out.push_back(l.lmp->atom->f[i][d]);
+      out.push_back(l.lmp->atom->v[i][0]);
+    }
+    out.push_back(l.eval("dt"));
+    return out;
+  };
+  EXPECT_EQ(forces("nu 0"), forces(""));
+  EXPECT_NE(forces("nu 0.1"), forces(""));
+}
+
+// A shear wave v_z = A sin(k x) on the 10^3 test glass (10 per wavelength), u uniform: the
+// projected amplitude decays at nu k^2 (exact), with the inviscid control's own rate subtracted;
+// the rate is within 8 % (the glass's error of the Brookshaw Laplacian at 64 neighbours and 10
+// per wavelength; examples/shear_viscosity measures it against resolution and neighbour number)
+namespace {
+double shear_rate(double nu, double t_end, double *dt_out = nullptr)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "fix fl all hypdiff/fluid integrate yes",
+          "pair_style hypdiff/hydro density mass kernel wendland/c4 neighbors 64 gradient lesph recon yes nu " +
+              std::to_string(nu),
+          "pair_coeff * *", "set group all d_u 0.9", "variable vz0 atom 1e-3*sin(2*PI*x/10)",
+          "velocity all set 0 0 v_vz0", "variable proj atom 2*vz*sin(2*PI*x/10)/1e-3",
+          "compute a all reduce ave v_proj", "thermo_style custom step time dt c_a", "run 0 post no"});
+  if (dt_out) *dt_out = l.eval("dt");
+  double st = 0.0, stt = 0.0;
+  while (l.eval("time") < t_end) {
+    l.cmd("run 2 post no");
+    const double t = l.eval("time"), a = l.eval("c_a");
+    st += t * std::log(a), stt += t * t;
+  }
+  return -st / stt;
+}
+}    // namespace
+
+TEST(ShearViscosity, ShearWaveDecaysAtNuKSquared)
+{
+  const double nu = 0.5, k = 2.0 * M_PI / 10.0, t_end = 1.0 / (nu * k * k);
+  const double s = shear_rate(nu, t_end), s0 = shear_rate(0.0, t_end);
+  const double err = (s - s0) / (nu * k * k) - 1.0;
+  std::printf("[ MEASURE  ] shear wave, nu %.2f, 10 per wavelength: rate %.5f, control %.5f, nu k^2 %.5f: "
+              "error %+.2f %%\n", nu, s, s0, nu * k * k, 100.0 * err);
+  EXPECT_LT(std::fabs(err), 0.08);
+  EXPECT_LT(std::fabs(s0), 0.1 * nu * k * k);    // the scheme's own damping is small beside it
+}
+
+// the viscosity's explicit rate is in the step limit: with nu large the step is set by it and
+// halves when nu doubles (lambda dt = 0.8 at the default courant 0.4)
+TEST(ShearViscosity, ExplicitRateIsInTheStepLimit)
+{
+  double dt1 = 0.0, dt2 = 0.0, dt0 = 0.0;
+  shear_rate(50.0, 0.0, &dt1);
+  shear_rate(100.0, 0.0, &dt2);
+  shear_rate(0.0, 0.0, &dt0);
+  std::printf("[ MEASURE  ] step: nu 0 %.4e, nu 50 %.4e, nu 100 %.4e\n", dt0, dt1, dt2);
+  EXPECT_LT(dt1, 0.1 * dt0);
+  EXPECT_NEAR(dt1 / dt2, 2.0, 1e-6);
+}
+
 struct BadHydro {
   const char *name;
   std::vector<std::string> commands;
@@ -515,6 +589,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "av_decay must be > 0, got -0.1"},
         BadHydro{"gasoline2_before_fluid", {"pair_style hypdiff/hydro recon no density mass av_switch gasoline2"},
                  "av_switch gasoline2: define fix hypdiff/fluid before the pair style"},
+        BadHydro{"nu", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass nu -0.5"},
+                 "nu must be >= 0, got -0.5"},
         BadHydro{"unknown_keyword", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass viscosity 1"},
                  "gamma, av_alpha, av_beta, av_switch, av_soft, av_alpha_max, av_decay, recon, courant"},
         BadHydro{"static_hydro",

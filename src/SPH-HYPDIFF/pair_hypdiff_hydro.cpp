@@ -31,7 +31,8 @@ using namespace HypDiff;
 PairHypDiffHydro::PairHypDiffHydro(LAMMPS *lmp) : PairHypDiff(lmp)
 {
   comm_forward = 19;    // the largest stage: M_v, Balsara f, M_B (mhd yes, recon yes)
-  comm_reverse = 5;     // du/dt (and dB/dt, the resistive rate with mhd yes) of ghosts
+  // du/dt (and dB/dt, the resistive rate with mhd yes) of ghosts, and the module's sums
+  comm_reverse = 5 + HypDiff::ShearViscosity::NACC;
   // compute pair hypdiff/hydro: [1] thermal energy sum m u, [2] magnetic energy sum m B^2/(2 rho)
   nextra = 2;
   pvector = new double[nextra];
@@ -62,6 +63,7 @@ void PairHypDiffHydro::settings(int narg, char **arg)
   av_switch = AVSwitch::BALSARA, av_alpha_max = 2.0, av_decay = 0.1, av_soft = 0.05;
   mhd = false, clean = true, clean_sigma = 1.0, resist_alpha = 1.0, resist_speed = ResistSpeed::CROSS;
   tensile = true, mhd_energy_exact = true;
+  shear_viscosity = ShearViscosity();
   using namespace HypDiffKeywords;
   Parser p(lmp, "pair_style hypdiff/hydro", narg, arg, 0);
   while (p.more()) {
@@ -83,10 +85,12 @@ void PairHypDiffHydro::settings(int narg, char **arg)
     else if (p.is("resist_speed")) resist_speed = p.choice() == 0 ? ResistSpeed::CROSS : ResistSpeed::FAST;
     else if (p.is("mhd_energy")) mhd_energy_exact = p.choice() == 0;
     else if (p.is("tensile")) tensile = p.logical();
+    else if (p.is("nu")) shear_viscosity.nu = p.number(at_least(0.0));    // module: hypdiff_viscosity_ns.h
     else parse_keyword(p);
   }
   finish_settings();
   balsara = av_switch == AVSwitch::BALSARA;
+  module = shear_viscosity.nu > 0.0 ? Module::SHEAR_VISCOSITY : Module::NONE;
   hmax = 0;    // re-issued with other fields (mhd): the per-atom arrays are re-created
   if (av_switch == AVSwitch::GASOLINE2) {
     // alpha and the last shock indicator travel with the atoms (restart, dump, ranks): fields of
@@ -125,6 +129,14 @@ void PairHypDiffHydro::init_style()
                "with x and v)");
   // LESPH pair gradients need C_j of ghosts
   if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
+  // the pair loop's instance for this scene, once
+  if (gradient == Gradient::LESPH) {
+    if (recon) pair_loop_fn = mhd ? select_module<true, true, true>() : select_module<true, true, false>();
+    else pair_loop_fn = mhd ? select_module<true, false, true>() : select_module<true, false, false>();
+  } else {
+    if (recon) pair_loop_fn = mhd ? select_module<false, true, true>() : select_module<false, true, false>();
+    else pair_loop_fn = mhd ? select_module<false, false, true>() : select_module<false, false, false>();
+  }
   field_B = field_psi = -1;
   field_alpha = field_shock = -1;
   if (av_switch == AVSwitch::GASOLINE2) {
@@ -441,8 +453,21 @@ void PairHypDiffHydro::gasoline2_alpha_pass(const double *h)
    the terms it declares, with no run-time branch on them inside the loop.
 ------------------------------------------------------------------------- */
 
-template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
+// the modules' instance table: one line per module (hypdiff_module.h)
+template <bool LESPH, bool RECON, bool MHD> PairHypDiffHydro::PairLoop PairHypDiffHydro::select_module() const
 {
+  switch (module) {
+    case Module::SHEAR_VISCOSITY: return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, ShearViscosity>;
+    case Module::NONE: break;
+  }
+  return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, NoModule>;
+}
+
+template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair_loop()
+{
+  constexpr bool WITH_MODULE = !std::is_same_v<X, NoModule>;
+  const X mod = module_instance<X>();
+  double *acc = WITH_MODULE ? module_acc.data() : nullptr;
   const int nlocal = atom->nlocal;
   const double *h = fluid->h();
   const double *rho = fluid->rho();
@@ -538,6 +563,15 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
       Vec3 fpair = p.f_i;
       du_i += p.du_i;
       dudt_hydro[j] += p.du_j;
+      if constexpr (WITH_MODULE) {
+        // the module sees the visit's geometry and state, computed once above
+        const PairVisit visit{rij, r, wi, wj, gbar, hbar, vij, mi, mj, rhoi, rho[j]};
+        PairTerms t;
+        mod.pair(visit, t, acc + static_cast<size_t>(i) * X::NACC, acc + static_cast<size_t>(j) * X::NACC);
+        fpair += t.f_i;
+        du_i += t.du_i;
+        dudt_hydro[j] += t.du_j;
+      }
       if constexpr (MHD) {
         const Vec3 Bj(bstate[j][0], bstate[j][1], bstate[j][2]);
         const double Vj = vol[j];
@@ -629,6 +663,23 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::pair_loop()
    error or lost atoms. Report the keyword, or the atom whose value overflows a pair term, the
    quantity and its value (diagnose_pairs), not the neighbour it spoiled.
 ------------------------------------------------------------------------- */
+
+// the module's explicit step limit from its sums of local atoms; a rate that is not finite (nu
+// too large for the state) is named on its atom
+template <class X> void PairHypDiffHydro::module_step_limit(const double *h)
+{
+  const X mod = module_instance<X>();
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const double *a = module_acc.data() + static_cast<size_t>(i) * X::NACC;
+    const double dt = mod.step_limit(a, h[i], courant);
+    if ((!std::isfinite(a[0]) || !(dt > 0.0)) && !bad_decay_atom) {
+      bad_decay_atom = atom->tag[i];
+      bad_decay_text = fmt::format("has a non-finite physical viscosity rate sum_j c_ij = {} (nu = {} is too "
+                                   "large for the state)", a[0], shear_viscosity.nu);
+    }
+    dt_module_local = std::min(dt_module_local, dt);
+  }
+}
 
 void PairHypDiffHydro::check_overflow()
 {
@@ -1075,15 +1126,11 @@ void PairHypDiffHydro::force_pass(int, int)
   }
   gradient_pass();
 
-  const bool lesph = gradient == Gradient::LESPH;
-  if (lesph) {
-    if (recon) mhd ? pair_loop<true, true, true>() : pair_loop<true, true, false>();
-    else mhd ? pair_loop<true, false, true>() : pair_loop<true, false, false>();
-  } else {
-    if (recon) mhd ? pair_loop<false, true, true>() : pair_loop<false, true, false>();
-    else mhd ? pair_loop<false, false, true>() : pair_loop<false, false, false>();
-  }
+  if (module_nacc() > 0) module_acc.assign(static_cast<size_t>(nall) * module_nacc(), 0.0);
+  (this->*pair_loop_fn)();
   comm->reverse_comm(this);
+  dt_module_local = std::numeric_limits<double>::infinity();
+  if (module == Module::SHEAR_VISCOSITY) module_step_limit<ShearViscosity>(fluid->h());
   if (mhd && resist_alpha > 0.0) {
     // the resistive operator's eigenvalues lie in [-2 lambda_i, 0] (hypdiff_mhd.h): its step
     for (int i = 0; i < nlocal; ++i) {
@@ -1097,7 +1144,7 @@ void PairHypDiffHydro::force_pass(int, int)
       }
     }
   }
-  dt_decay_local = std::min(dt_clean_local, dt_resist_local);
+  dt_decay_local = std::min({dt_clean_local, dt_resist_local, dt_module_local});
   check_overflow();
   if (update->setupflag && mhd) warn_decay_limits();
   hydro_stage = STAGE_ENGINE;    // the engine's own comm stages come first in the next evaluation
@@ -1162,10 +1209,12 @@ void PairHypDiffHydro::unpack_forward_comm(int n, int first, double *buf)
 int PairHypDiffHydro::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
+  const int na = module_nacc();
   for (int i = first; i < first + n; ++i) {
     buf[m++] = dudt_hydro[i];
     if (mhd) buf[m++] = dBdt[i][0], buf[m++] = dBdt[i][1], buf[m++] = dBdt[i][2];
     if (mhd && resist_alpha > 0.0) buf[m++] = resist_rate[i];
+    for (int a = 0; a < na; ++a) buf[m++] = module_acc[static_cast<size_t>(i) * na + a];
   }
   return m;
 }
@@ -1173,16 +1222,19 @@ int PairHypDiffHydro::pack_reverse_comm(int n, int first, double *buf)
 void PairHypDiffHydro::unpack_reverse_comm(int n, int *list_, double *buf)
 {
   int m = 0;
+  const int na = module_nacc();
   for (int k = 0; k < n; ++k) {
     const int j = list_[k];
     dudt_hydro[j] += buf[m++];
     if (mhd) dBdt[j][0] += buf[m++], dBdt[j][1] += buf[m++], dBdt[j][2] += buf[m++];
     if (mhd && resist_alpha > 0.0) resist_rate[j] += buf[m++];
+    for (int a = 0; a < na; ++a) module_acc[static_cast<size_t>(j) * na + a] += buf[m++];
   }
 }
 
 double PairHypDiffHydro::memory_usage()
 {
   return PairHypDiff::memory_usage() + static_cast<double>(hmax) * (mhd ? 35 : 15) * sizeof(double) +
-      static_cast<double>(pgrad.capacity() + shock_ratio.capacity() + rho_rate.capacity()) * sizeof(double);
+      static_cast<double>(pgrad.capacity() + shock_ratio.capacity() + rho_rate.capacity() + module_acc.capacity()) *
+      sizeof(double);
 }

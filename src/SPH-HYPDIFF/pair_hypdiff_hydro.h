@@ -24,12 +24,15 @@ PairStyle(hypdiff/hydro,PairHypDiffHydro);
 #ifndef LMP_PAIR_HYPDIFF_HYDRO_H
 #define LMP_PAIR_HYPDIFF_HYDRO_H
 
+#include "hypdiff_module.h"
 #include "hypdiff_physics.h"
+#include "hypdiff_viscosity_ns.h"
 #include "pair_hypdiff.h"
 
 #include <algorithm>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -79,6 +82,12 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   // the kernel-sum density's own rate; their difference B^2/(2 rho^2) (drho/dt - drho^G/dt) goes
   // to u (issue 21). mhd_energy gdsph: without that term (as before)
   bool mhd_energy_exact = true;
+  // ---- the scene's module of the pair loop (hypdiff_module.h); none unless declared ----
+  // nu > 0: physical shear viscosity with a constant kinematic viscosity (hypdiff_viscosity_ns.h)
+  HypDiff::ShearViscosity shear_viscosity;
+  enum class Module { NONE, SHEAR_VISCOSITY };
+  Module module = Module::NONE;
+  double dt_module_local = std::numeric_limits<double>::infinity();    // its step limit (this rank)
 
   // smallest pair Courant step of the last force evaluation (this rank; inf if none)
   double dt_courant_local = std::numeric_limits<double>::infinity();
@@ -130,7 +139,19 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   // C_i^-1 = grad x from the gradient pass, no geometry traversal of its own
   bool folds_correction() const override { return gradient == Gradient::SPH && !needs_ghost_cmat(); }
   std::vector<double> xmoment;    // grad x of local atoms (9 per atom, row-major): C_i^-1
-  template <bool LESPH, bool RECON, bool MHD> void pair_loop();
+  template <bool LESPH, bool RECON, bool MHD, class X> void pair_loop();
+  // the loop instance of this scene (LESPH, recon, MHD, module), chosen once in init_style
+  using PairLoop = void (PairHypDiffHydro::*)();
+  PairLoop pair_loop_fn = nullptr;
+  template <bool LESPH, bool RECON, bool MHD> PairLoop select_module() const;
+  template <class X> X module_instance() const
+  {
+    if constexpr (std::is_same_v<X, HypDiff::ShearViscosity>) return shear_viscosity;
+    else return X{};
+  }
+  int module_nacc() const { return module == Module::SHEAR_VISCOSITY ? HypDiff::ShearViscosity::NACC : 0; }
+  std::vector<double> module_acc;    // the module's per-atom sums (NACC per atom, local + ghost)
+  template <class X> void module_step_limit(const double *h);
   // the per-atom inputs before the pair loop; the rates, signal speeds and step limits after it;
   // after a failure, each pair term on its own to name the atom and the quantity that overflow
   void check_inputs();
