@@ -242,7 +242,7 @@ TEST(Keywords, UnknownKeywordListsTheValidOnes)
   const std::string hydro = error_after({"fix fl all hypdiff/fluid integrate yes"}, {"pair_style hypdiff/hydro bogus 1"});
   // the hydro's own keywords, then the engine's
   EXPECT_NE(hydro.find("(allowed: gamma, av_alpha"), std::string::npos) << hydro;
-  EXPECT_NE(hydro.find("tensile, kernel, neighbors"), std::string::npos) << hydro;
+  EXPECT_NE(hydro.find("tensile, nu, kernel, neighbors"), std::string::npos) << hydro;
 }
 
 }    // namespace
