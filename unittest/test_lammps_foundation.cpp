@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -181,6 +182,78 @@ TEST(LinearExactness, SphGradientErrorIsReported)
   EXPECT_LT(e, 0.2);
   // with LESPH geometry, the sph operator is still the uncorrected one
   EXPECT_NEAR(linear_gradient_error("lesph", "sph"), e, 1e-12);
+}
+
+// The one gradient pass over any number of components at once (issue 22 §1): sets of fields whose
+// counts have no unrolled instance (2, 5, 8, 13 in all) and fields given separately or packed give
+// the LESPH gradient of linear fields exactly, and each component's tensor is the one a pass over
+// that component alone gives, to the bit (the same sums in the same order)
+TEST(LinearExactness, GradientPassOverAnyNumberOfComponents)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"fix fl all hypdiff/fluid static no", "pair_style hypdiff kernel wendland/c4 neighbors 64 gradient lesph",
+          "pair_coeff * *", "run 0 post no"});
+  auto *pair = dynamic_cast<LAMMPS_NS::PairHypDiff *>(l.lmp->force->pair);
+  ASSERT_NE(pair, nullptr);
+  const int nlocal = l.lmp->atom->nlocal, nall = nlocal + l.lmp->atom->nghost;
+  double **x = l.lmp->atom->x;
+  // component c of every field: g_c . x + c, g_c = (1 + c, 2 - c, 0.5 c) (linear, valid for ghosts
+  // in the interior, which sees no periodic image)
+  auto grad_of = [](int c) { return std::vector<double>{1.0 + c, 2.0 - c, 0.5 * c}; };
+  auto values = [&](int ncomp, int first) {
+    std::vector<double> v(static_cast<size_t>(nall) * ncomp);
+    for (int i = 0; i < nall; ++i)
+      for (int a = 0; a < ncomp; ++a) {
+        const auto g = grad_of(first + a);
+        v[static_cast<size_t>(i) * ncomp + a] = g[0] * x[i][0] + g[1] * x[i][1] + g[2] * x[i][2] + (first + a);
+      }
+    return v;
+  };
+  auto interior = [&](int i) {
+    return x[i][0] > 3 && x[i][0] < 7 && x[i][1] > 3 && x[i][1] < 7 && x[i][2] > 3 && x[i][2] < 7;
+  };
+  // single components, one pass each: the reference
+  std::vector<std::vector<double>> single(13);
+  for (int c = 0; c < 13; ++c) {
+    const auto v = values(1, c);
+    single[c].assign(3 * static_cast<size_t>(nlocal), 0.0);
+    const LAMMPS_NS::PairHypDiff::GradientField f{v.data(), 1, single[c].data(), 3};
+    pair->field_gradients(&f, 1, 0, true);
+  }
+  // packed sets: {2}, {5}, {8}, {13}, and {3, 2, 8} as three fields (13 components)
+  const std::vector<std::vector<int>> sets = {{2}, {5}, {8}, {13}, {3, 2, 8}};
+  int checked = 0;
+  double worst = 0.0;
+  for (const auto &set : sets) {
+    std::vector<std::vector<double>> vals, grads;
+    std::vector<LAMMPS_NS::PairHypDiff::GradientField> fields;
+    int first = 0;
+    for (int n : set) {
+      vals.push_back(values(n, first));
+      grads.emplace_back(static_cast<size_t>(nlocal) * 3 * n, 0.0);
+      first += n;
+    }
+    for (size_t k = 0; k < set.size(); ++k) fields.push_back({vals[k].data(), set[k], grads[k].data(), 3 * set[k]});
+    pair->field_gradients(fields.data(), static_cast<int>(fields.size()), 0, true);
+    first = 0;
+    for (size_t k = 0; k < set.size(); ++k) {
+      for (int i = 0; i < nlocal; ++i)
+        for (int a = 0; a < set[k]; ++a)
+          for (int d = 0; d < 3; ++d) {
+            const double got = grads[k][static_cast<size_t>(i) * 3 * set[k] + 3 * a + d];
+            ASSERT_EQ(got, single[first + a][3 * static_cast<size_t>(i) + d]) << "set of " << set.size() << " atom " << i;
+            if (interior(i)) {
+              worst = std::max(worst, std::fabs(got - grad_of(first + a)[d]));
+              ++checked;
+            }
+          }
+      first += set[k];
+    }
+  }
+  std::printf("[ MEASURE  ] gradient pass over 2, 5, 8, 13, 3+2+8 components: max error %.2e on linear fields\n", worst);
+  EXPECT_GT(checked, 1000);
+  EXPECT_LT(worst, 1e-10);
 }
 
 TEST(LinearExactness, VelocityDivergenceAndCurl)

@@ -621,31 +621,35 @@ int PairHypDiff::interacting_neighbours(int i, const NeighList *l, std::vector<i
   return n;
 }
 
-// The gradient pass for NC components packed per atom (compile-time NC: the inner loops unroll);
-// V = m/rho per atom (local + ghost). Writes the NC x 3 tensors, row-major, to grad.
+// The gradient pass for NC components packed per atom (compile-time NC: the inner loops unroll;
+// NC = 0: any count nc, known at run time); V = m/rho per atom (local + ghost). Writes the nc x 3
+// tensors, row-major, to grad.
 template <int NC>
 static void gradients_packed(const PairHypDiff &p, const double *values, const double *V,
-                             const int *mask, int groupbit, bool corrected, double *grad)
+                             const int *mask, int groupbit, bool corrected, double *grad, int nc_runtime = NC)
 {
+  const int nc = NC > 0 ? NC : nc_runtime;
   const NeighList *list = p.neighbor_list();
-  const double *h = p.fluid_h();
+  std::vector<double> acc_dyn(NC > 0 ? 0 : 3 * static_cast<size_t>(nc));
+  double acc_fixed[3 * (NC > 0 ? NC : 1)];
+  double *acc = NC > 0 ? acc_fixed : acc_dyn.data();
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     if (groupbit && !(mask[i] & groupbit)) continue;
-    double acc[3 * NC] = {};
-    const double *fi = values + static_cast<bigint>(i) * NC;
+    for (int a = 0; a < 3 * nc; ++a) acc[a] = 0.0;
+    const double *fi = values + static_cast<bigint>(i) * nc;
     p.for_each_in_own_support(i, [&](int j, const Vec3 &rij, double w_r) {
       const double w = V[j] * w_r;
-      const double *fj = values + static_cast<bigint>(j) * NC;
-      for (int a = 0; a < NC; ++a) {
+      const double *fj = values + static_cast<bigint>(j) * nc;
+      for (int a = 0; a < nc; ++a) {
         const double wd = w * (fj[a] - fi[a]);
         acc[3 * a] += wd * rij(0), acc[3 * a + 1] += wd * rij(1), acc[3 * a + 2] += wd * rij(2);
       }
     });
     // each row is the gradient of one component: the correction acts on the derivative index
-    double *out = grad + static_cast<bigint>(i) * 3 * NC;
+    double *out = grad + static_cast<bigint>(i) * 3 * nc;
     const double *C = p.cmat[i];
-    for (int a = 0; a < NC; ++a) {
+    for (int a = 0; a < nc; ++a) {
       const double gx = acc[3 * a], gy = acc[3 * a + 1], gz = acc[3 * a + 2];
       if (corrected) {
         out[3 * a] = C[0] * gx + C[3] * gy + C[4] * gz;
@@ -667,9 +671,7 @@ void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int 
                "support_list_requested in its init)", force->pair_style);
   int ntot = 0;
   for (int k = 0; k < nfields; ++k) ntot += fields[k].ncomp;
-  if (ntot > MAX_GRADIENT_COMPONENTS)
-    error->one(FLERR, "pair_style {}: gradient pass over {} components (at most {})", force->pair_style,
-               ntot, MAX_GRADIENT_COMPONENTS);
+  if (ntot <= 0) return;
   // the fields packed per atom (local + ghost) and the volumes, so that the neighbour loop runs
   // over one contiguous record of a compile-time size
   const int nall = atom->nlocal + atom->nghost;
@@ -697,9 +699,8 @@ void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int 
     case 9: gradients_packed<9>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
     case 10: gradients_packed<10>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
     default:
-      // a record size without its instance would be read with the wrong stride
-      error->one(FLERR, "pair_style {}: gradient pass over {} components has no instance (internal error)",
-                 force->pair_style, ntot);
+      // any other count: the run-time record size (the same sums, loops not unrolled)
+      gradients_packed<0>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out, ntot);
   }
   // unpacked to each field's own layout
   const int *mask = atom->mask;

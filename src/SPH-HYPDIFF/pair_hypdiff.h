@@ -126,7 +126,8 @@ class PairHypDiff : public Pair {
     double *grad;
     int grad_stride;
   };
-  static constexpr int MAX_GRADIENT_COMPONENTS = 10;    // v, B, x and P (gasoline2)
+  // any number of components: 1, 3, 4, 6, 7, 9, 10 (v, B, x, P) have unrolled instances, every
+  // other count runs the same sums with a run-time record size
   void field_gradients(const GradientField *fields, int nfields, int groupbit, bool corrected) const;
   // sum_j V_j (f_j - f_i) grad_i W_ij(h_i), times C_i if corrected, for local atoms in groupbit,
   // at grad + i grad_stride. f must be valid for ghosts.
