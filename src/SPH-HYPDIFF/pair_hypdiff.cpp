@@ -630,13 +630,18 @@ static void gradients_packed(const PairHypDiff &p, const double *values, const d
 {
   const int nc = NC > 0 ? NC : nc_runtime;
   const NeighList *list = p.neighbor_list();
+  // the sums: a local array of the compile-time size (kept in registers), else a buffer
   std::vector<double> acc_dyn(NC > 0 ? 0 : 3 * static_cast<size_t>(nc));
-  double acc_fixed[3 * (NC > 0 ? NC : 1)];
-  double *acc = NC > 0 ? acc_fixed : acc_dyn.data();
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     if (groupbit && !(mask[i] & groupbit)) continue;
-    for (int a = 0; a < 3 * nc; ++a) acc[a] = 0.0;
+    double acc_fixed[3 * (NC > 0 ? NC : 1)] = {};
+    double *acc;
+    if constexpr (NC > 0) acc = acc_fixed;
+    else {
+      acc = acc_dyn.data();
+      for (int a = 0; a < 3 * nc; ++a) acc[a] = 0.0;
+    }
     const double *fi = values + static_cast<bigint>(i) * nc;
     p.for_each_in_own_support(i, [&](int j, const Vec3 &rij, double w_r) {
       const double w = V[j] * w_r;
