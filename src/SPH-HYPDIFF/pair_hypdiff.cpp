@@ -218,6 +218,7 @@ void PairHypDiff::init_style()
   correction_requested = false;
   share_pairs_requested = false;
   support_list_requested = false;
+  density_dh_requested = false;
 }
 
 void PairHypDiff::add_neighbor_requests()
@@ -430,6 +431,7 @@ void PairHypDiff::density_pass()
   support_jpage->reset();
   support_wpage->reset();
   support_valid = true;
+  if (density_dh_requested) density_dh.resize(3 * static_cast<size_t>(atom->nlocal));
   double need_h = 0.0, bad_rho_val = 0.0, bad_conv_val = 0.0;
 
   for (int ii = 0; ii < list->inum; ++ii) {
@@ -518,6 +520,21 @@ void PairHypDiff::density_pass()
       inside += r < H;
     }
     for (int k = 0; k < inside; ++k) sw[k] = kernel.dw_dr(rbuf[k], h[i]) / rbuf[k];
+    if (density_dh_requested) {
+      // the sums of kernel_density_rate's geometry (the same expressions, in the same order)
+      const double hi = h[i], mi = mass_of(i);
+      const double w0 = kernel.w(0.0, hi);
+      double n_sum = f_self * w0, n_dh = -3.0 * f_self * w0 / hi;
+      double rho_dh = mi * n_dh;
+      for (int k = 0; k < inside; ++k) {
+        const double r = rbuf[k];
+        const double w = kernel.w(r, hi);
+        const double dwdh = -(3.0 * w + sw[k] * r * r) / hi;
+        n_sum += w, n_dh += dwdh, rho_dh += (density_number ? mi : mbuf[k]) * dwdh;
+      }
+      double *d = density_dh.data() + 3 * static_cast<size_t>(i);
+      d[0] = n_sum, d[1] = n_dh, d[2] = rho_dh;
+    }
     support_jpage->vgot(inside);
     support_wpage->vgot(inside);
     support_jp[i] = sj, support_wp[i] = sw;

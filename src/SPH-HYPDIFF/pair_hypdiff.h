@@ -114,6 +114,12 @@ class PairHypDiff : public Pair {
   // support list is released after the geometry pass (it is rebuilt at the next one), since
   // nothing reads it until then and it is a third of a static diffusion run's memory
   bool support_list_requested = false;
+  // set by a style in its init_style (after the engine's): the density pass also keeps, per local
+  // atom, the h-derivatives of the kernel sums at the converged h (the kernel-sum density's rate
+  // needs them: mhd_energy exact), from the kernel values it has at hand: density_dh[3 i + 0..2] =
+  // n_i = f_self W(0) + sum_j W_ij, dn_i/dh_i, drho_i/dh_i (the number or mass weights of rho)
+  bool density_dh_requested = false;
+  std::vector<double> density_dh;
 
   // The one gradient pass of the package, over any set of per-atom fields at once (v, B, u, ...):
   // for each field f (ncomp components, flat: ncomp values per atom, valid for ghosts) the tensor

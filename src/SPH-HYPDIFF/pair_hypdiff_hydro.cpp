@@ -129,6 +129,8 @@ void PairHypDiffHydro::init_style()
                "with x and v)");
   // LESPH pair gradients need C_j of ghosts
   if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
+  // the kernel-sum density's rate (mhd_energy exact) takes its geometry from the density pass
+  density_dh_requested = mhd && mhd_energy_exact;
   // the pair loop's instance for this scene, once
   if (gradient == Gradient::LESPH) {
     if (recon) pair_loop_fn = mhd ? select_module<true, true, true>() : select_module<true, true, false>();
@@ -374,23 +376,20 @@ void PairHypDiffHydro::gradient_pass()
 
 double PairHypDiffHydro::kernel_density_rate(int i) const
 {
+  // the geometry (n_i and the h-derivatives of the kernel sums) is the density pass's
+  // (density_dh_requested); here only the velocity sums
   const double hi = fluid->h()[i], H = 2.0 * hi;
   const double mi = mass_of(i);
   const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
   double s_mu = 0.0, s_n = 0.0;    // sum mu_j W' v.rhat, sum W' v.rhat
-  const double w0 = kernel.w(0.0, hi);
-  double n_sum = f_self * w0, n_dh = -3.0 * f_self * w0 / hi;
-  double rho_dh = mi * n_dh;
   for_each_in_own_support(i, [&](int j, const Vec3 &rij, double w_r) {
-    const double r = rij.norm();
     const double vr = w_r * (vi - Vec3(vstate[j][0], vstate[j][1], vstate[j][2])).dot(rij);    // W' v_ij.rhat
     const double mu = density_number ? mi : mass_of(j);
-    const double w = kernel.w(r, hi);
-    const double dwdh = -(3.0 * w + w_r * r * r) / hi;
     s_mu += mu * vr, s_n += vr;
-    n_sum += w, n_dh += dwdh, rho_dh += mu * dwdh;
   });
   if (hdef != HDef::SMOOTH) return s_mu;
+  const double *d = density_dh.data() + 3 * static_cast<size_t>(i);
+  const double n_sum = d[0], n_dh = d[1], rho_dh = d[2];
   // N_eff = (4 pi/3) H^3 n(h): dN/dh = (4 pi/3) (6 H^2 n + H^3 dn/dh), dN/dt|_h = (4 pi/3) H^3 s_n
   const double dhdt = -H * s_n / (6.0 * n_sum + H * n_dh);
   return s_mu + rho_dh * dhdt;
