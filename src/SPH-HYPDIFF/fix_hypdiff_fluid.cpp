@@ -16,7 +16,6 @@
 #include "group.h"
 #include "modify.h"
 #include "output.h"
-#include "pair_hypdiff.h"
 #include "update.h"
 
 #include <limits>
@@ -275,7 +274,7 @@ void FixHypDiffFluid::collect_physics()
 {
   physics.clear();
   // the engine is the pair style or one sub-style of pair_style hybrid/overlay
-  if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(HypDiffUtil::engine(lmp))) physics.push_back(p);
+  if (auto *p = HypDiffUtil::engine_physics(lmp)) physics.push_back(p);
   for (auto *fx : modify->get_fix_list())
     if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(fx)) physics.push_back(p);
 }
@@ -293,7 +292,7 @@ void FixHypDiffFluid::gather_rates()
 
 double FixHypDiffFluid::gas_gamma() const
 {
-  if (auto *p = dynamic_cast<HypDiff::FluidPhysics *>(HypDiffUtil::engine(lmp))) return p->gas_gamma();
+  if (auto *p = HypDiffUtil::engine_physics(lmp)) return p->gas_gamma();
   return 0.0;
 }
 
@@ -317,7 +316,7 @@ void FixHypDiffFluid::init()
     error->all(FLERR, "fix hypdiff/fluid integrate yes does not support run_style respa");
   resolve_state();
   // the engine's init_one calls (after its init_style) tell which type pairs reach it
-  if (auto *pair = HypDiffUtil::engine(lmp)) pair->check_type_coverage();
+  if (auto *engine = HypDiffUtil::engine_control(lmp)) engine->check_type_pairs();
   collect_physics();
   // hold NAME group: check the names now that every style has declared its fields; the bits
   // per field are the ones fix hypdiff/diffusion also asks for (held_groupbits)
@@ -441,8 +440,8 @@ void FixHypDiffFluid::final_integrate()
 void FixHypDiffFluid::end_of_step()
 {
   // a cutoff near its limit: reneighbour at the next step and grow it first (pre_exchange)
-  auto *pair = HypDiffUtil::engine(lmp);
-  if (pair && pair->grow_pending) next_reneighbor = update->ntimestep + 1;
+  auto *engine = HypDiffUtil::engine_control(lmp);
+  if (engine && engine->cutoff_growth_pending()) next_reneighbor = update->ntimestep + 1;
   if (!integrate) return;
   if (dt_auto) {
     reset_timestep(step_limit());
@@ -458,17 +457,17 @@ void FixHypDiffFluid::end_of_step()
 void FixHypDiffFluid::pre_exchange()
 {
   if (next_reneighbor != update->ntimestep) return;
-  auto *pair = HypDiffUtil::engine(lmp);
-  if (!pair || !pair->grow_pending) return;
-  if (!pair->grow_cutoff() && !warned_grow) {
+  auto *engine = HypDiffUtil::engine_control(lmp);
+  if (!engine || !engine->cutoff_growth_pending()) return;
+  if (!engine->grow_neighbour_cutoff() && !warned_grow) {
     if (comm->me == 0)
       error->warning(FLERR, "pair_style {} cutoff auto: cannot grow the cutoff during the run while "
                      "other styles hold neighbour lists (largest support 2h = {}, cutoff {}); it grows "
-                     "at the next run, or set a larger cutoff", force->pair_style, pair->support_max,
-                     pair->cutoff());
+                     "at the next run, or set a larger cutoff", force->pair_style, engine->largest_support(),
+                     engine->neighbour_cutoff());
     warned_grow = true;
   }
-  pair->grow_pending = false;
+  engine->clear_cutoff_growth();
 }
 
 /* ----------------------------------------------------------------------
@@ -516,10 +515,10 @@ double FixHypDiffFluid::compute_scalar()
 
 double FixHypDiffFluid::compute_vector(int k)
 {
-  auto *pair = HypDiffUtil::engine(lmp);
+  auto *engine = HypDiffUtil::engine_control(lmp);
   if (k == 0) return dt_last;
-  if (k == 1) return pair ? pair->cutoff() : 0.0;
-  return pair ? pair->cutoff_growths : 0;
+  if (k == 1) return engine ? engine->neighbour_cutoff() : 0.0;
+  return engine ? engine->neighbour_cutoff_growths() : 0;
 }
 
 /* ----------------------------------------------------------------------

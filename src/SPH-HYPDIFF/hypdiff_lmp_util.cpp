@@ -23,6 +23,9 @@ namespace HypDiffUtil {
     return dynamic_cast<PairHypDiff *>(lmp->force->pair_match("^hypdiff", 0));
   }
 
+  HypDiff::NeighbourEngine *engine_control(LAMMPS *lmp) { return engine(lmp); }
+  HypDiff::FluidPhysics *engine_physics(LAMMPS *lmp) { return dynamic_cast<HypDiff::FluidPhysics *>(engine(lmp)); }
+
   PairHypDiff *find_engine(LAMMPS *lmp, const std::string &who)
   {
     auto *pair = engine(lmp);

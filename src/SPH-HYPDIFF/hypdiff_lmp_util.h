@@ -13,6 +13,11 @@
 #include <mpi.h>
 #include <string>
 
+namespace HypDiff {
+class FluidPhysics;
+class NeighbourEngine;
+}    // namespace HypDiff
+
 namespace LAMMPS_NS {
 class PairHypDiff;
 namespace HypDiffUtil {
@@ -56,6 +61,9 @@ namespace HypDiffUtil {
   // The active pair hypdiff engine (pair_style hypdiff or a derived style), also as the one
   // hypdiff sub-style of pair_style hybrid or hybrid/overlay; nullptr if none.
   PairHypDiff *engine(LAMMPS *lmp);
+  // The engine as the interfaces the fluid uses (no engine header needed); nullptr if none.
+  HypDiff::NeighbourEngine *engine_control(LAMMPS *lmp);
+  HypDiff::FluidPhysics *engine_physics(LAMMPS *lmp);
   // The same; error if none (or if a hybrid pair style holds more than one hypdiff sub-style).
   PairHypDiff *find_engine(LAMMPS *lmp, const std::string &who);
   // Set the global timestep to dt (finite, > 0, changed) the way fix dt/reset does.

@@ -33,6 +33,27 @@ class FluidPhysics {
   virtual double gas_gamma() const { return 0.0; }
 };
 
+// What fix hypdiff/fluid asks of the neighbour engine (pair_style hypdiff and the styles derived
+// from it): its cutoff and the growth of cutoff auto, and its coverage of the type pairs. The
+// fluid knows the engine through this interface only (it includes no engine header; the engine
+// reads the state it owns through FixHypDiffFluid).
+class NeighbourEngine {
+ protected:
+  ~NeighbourEngine() = default;
+
+ public:
+  virtual double neighbour_cutoff() const = 0;
+  virtual int neighbour_cutoff_growths() const = 0;
+  virtual double largest_support() const = 0;
+  // cutoff auto: the density pass found the largest support near the cutoff's margin
+  virtual bool cutoff_growth_pending() const = 0;
+  // grows the cutoff now (at a reneighbouring, before the atoms migrate); false if it cannot
+  virtual bool grow_neighbour_cutoff() = 0;
+  virtual void clear_cutoff_growth() = 0;
+  // error naming the first pair of atom types that does not reach the engine
+  virtual void check_type_pairs() const = 0;
+};
+
 }    // namespace HypDiff
 
 #endif

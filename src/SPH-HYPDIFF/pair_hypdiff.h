@@ -21,6 +21,7 @@ PairStyle(hypdiff,PairHypDiff);
 #include "atom.h"
 #include "hypdiff_geometry.h"
 #include "hypdiff_kernel.h"
+#include "hypdiff_physics.h"
 #include "my_page.h"
 #include "pair.h"
 
@@ -31,8 +32,17 @@ namespace HypDiffKeywords {
   class Parser;
 }
 
-class PairHypDiff : public Pair {
+class PairHypDiff : public Pair, public HypDiff::NeighbourEngine {
  public:
+  // ---- HypDiff::NeighbourEngine: what fix hypdiff/fluid asks ----
+  double neighbour_cutoff() const override { return cut_global; }
+  int neighbour_cutoff_growths() const override { return cutoff_growths; }
+  double largest_support() const override { return support_max; }
+  bool cutoff_growth_pending() const override { return grow_pending; }
+  bool grow_neighbour_cutoff() override { return grow_cutoff(); }
+  void clear_cutoff_growth() override { grow_pending = false; }
+  void check_type_pairs() const override { check_type_coverage(); }
+
   PairHypDiff(class LAMMPS *);
   ~PairHypDiff() override;
   void compute(int, int) override;
