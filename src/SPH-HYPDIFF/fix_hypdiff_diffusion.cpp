@@ -43,7 +43,7 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
-  comm_forward = 7;
+  comm_forward = 13;    // pairs fused: F~, grad u~, vdiss, D, tau
   comm_reverse = 7;
   bfield_name = "B";
 
@@ -122,7 +122,8 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
       pair_store = c == 0 ? PairStore::AUTO
           : c == 1        ? PairStore::FULL
           : c == 2        ? PairStore::COMPACT
-                          : PairStore::SHARED;
+          : c == 3        ? PairStore::SHARED
+                          : PairStore::FUSED;
     } else if (p.is("pair_density")) {
       harmonic_density = p.choice() == 0;
     } else if (p.is("divergence")) {
@@ -175,6 +176,13 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
   if (sts_rkl2 && mode != Mode::PARABOLIC)
     error->all(FLERR, "fix hypdiff/diffusion sts rkl2 needs mode parabolic (super-time-stepping of the "
                "parabolic baseline; the hyperbolic scheme has its own step)");
+  if (pair_store == PairStore::FUSED && mode != Mode::HYPERBOLIC)
+    error->all(FLERR, "fix hypdiff/diffusion pairs fused needs mode hyperbolic (the fused channel's u goes "
+               "through the fluid's KDK; mode parabolic, with or without sts rkl2, runs its own update: use pairs "
+               "auto)");
+  if (pair_store == PairStore::FUSED && field_name != "u")
+    error->all(FLERR, "fix hypdiff/diffusion pairs fused needs field u (the fluid integrates u with the "
+               "hydro's du/dt; d_{} is not integrated by it: use pairs auto)", field_name);
   if (align == Align::ISOTROPIC && kperp_p.given)
     error->all(FLERR, "fix hypdiff/diffusion align isotropic: kappa_perp is not used (D = kappa_par I)");
 }
@@ -201,6 +209,8 @@ FixHypDiffDiffusion::~FixHypDiffDiffusion()
 {
   if (owns_flux && id_flux && modify->get_fix_by_id(id_flux)) modify->delete_fix(id_flux);
   delete[] id_flux;
+  if (owns_fpred && id_fpred && modify->get_fix_by_id(id_fpred)) modify->delete_fix(id_fpred);
+  delete[] id_fpred;
   memory->destroy(grad_u);
   memory->destroy(gflux);
   memory->destroy(dten);
@@ -213,7 +223,9 @@ FixHypDiffDiffusion::~FixHypDiffDiffusion()
 
 int FixHypDiffDiffusion::setmask()
 {
-  int mask = INITIAL_INTEGRATE | POST_FORCE | FINAL_INTEGRATE;
+  // pairs fused: the hydro's force pass runs the channel (no post_force)
+  int mask = INITIAL_INTEGRATE | FINAL_INTEGRATE;
+  if (pair_store != PairStore::FUSED) mask |= POST_FORCE;
   if (dtreset) mask |= END_OF_STEP;
   return mask;
 }
@@ -243,7 +255,20 @@ void FixHypDiffDiffusion::post_constructor()
   if (index_flux < 0 || flag != 1 || cols != 3)
     error->all(FLERR, "fix hypdiff/diffusion: d2_{} must be a per-atom double array with 3 columns",
                fluxname);
+  if (pair_store == PairStore::FUSED) {
+    id_fpred = utils::strdup(std::string(id) + "_FPRED");
+    const std::string name = "fpred_" + field_name;
+    if (atom->find_custom(name.c_str(), flag, cols) < 0) {
+      modify->add_fix(fmt::format("{} all property/atom d2_{} 3", id_fpred, name));
+      owns_fpred = true;
+    }
+    index_fpred = atom->find_custom(name.c_str(), flag, cols);
+    if (index_fpred < 0 || flag != 1 || cols != 3)
+      error->all(FLERR, "fix hypdiff/diffusion: d2_{} must be a per-atom double array with 3 columns", name);
+  }
 }
+
+double **FixHypDiffDiffusion::fpred() const { return atom->darray[index_fpred]; }
 
 double *FixHypDiffDiffusion::field() const { return atom->dvector[index_field]; }
 double **FixHypDiffDiffusion::flux() const { return atom->darray[index_flux]; }
@@ -289,6 +314,20 @@ void FixHypDiffDiffusion::init()
                "hypdiff/fluid static yes) and the hydro's pairs are not computed; use pairs auto, "
                "full or compact", id);
   if (want_shared_pairs()) pair->share_pairs_requested = true;
+  if (pair_store == PairStore::FUSED) {
+    if (fluid->static_particles)
+      error->all(FLERR, "fix hypdiff/diffusion {} pairs fused: the particles are static (fix hypdiff/fluid "
+                 "static yes): there is no hydro pair loop to run the channel in; use pairs auto", id);
+    std::string why;
+    if (!pair->attach_channel(this, why))
+      error->all(FLERR, "fix hypdiff/diffusion {} pairs fused: pair_style {} cannot run the channel: {}", id,
+                 force->pair_style, why);
+    int flag, cols;
+    index_fpred = atom->find_custom(("fpred_" + field_name).c_str(), flag, cols);
+    if (index_fpred < 0)
+      error->all(FLERR, "fix hypdiff/diffusion {} pairs fused: its d2_fpred_{} was deleted (unfix {})", id,
+                 field_name, id_fpred);
+  }
   // fix hypdiff/fluid hold <field> group: a reservoir keeps its value against the diffusion too
   // (it still conducts to its neighbours, whose du/dt is unchanged)
   held_bits = fluid->held_groupbits(field_name);
@@ -365,7 +404,7 @@ void FixHypDiffDiffusion::grow_arrays()
    sent to ghosts
 ------------------------------------------------------------------------- */
 
-void FixHypDiffDiffusion::evaluate_parameters()
+void FixHypDiffDiffusion::evaluate_parameters(bool send)
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   auto fill = [&](const Param &p, double *out, double dflt) {
@@ -431,7 +470,7 @@ void FixHypDiffDiffusion::evaluate_parameters()
                                    "has an invalid " + (what.empty() ? std::string("parameter") : what) +
                                        " (kappa must be >= 0, tau > 0):");
   }
-  if (varying_parameters()) {
+  if (varying_parameters() && send) {
     comm_stage = COMM_PARAMS;
     comm->forward_comm(this, 3);
   }
@@ -441,10 +480,13 @@ void FixHypDiffDiffusion::evaluate_parameters()
    D_i of every local and ghost atom (Eq. 3) from the field, a fixed direction, or isotropic
 ------------------------------------------------------------------------- */
 
-void FixHypDiffDiffusion::build_tensors()
+void FixHypDiffDiffusion::build_tensors(bool locals_only)
 {
-  const int nall = atom->nlocal + atom->nghost;
+  const int nall = locals_only ? atom->nlocal : atom->nlocal + atom->nghost;
   double **B = align == Align::FIELD ? atom->darray[index_bfield] : nullptr;
+  // pairs fused: b from the fluid's predicted field where the fluid evolves it (mhd yes)
+  const int kb = (locals_only && align == Align::FIELD) ? fluid->field_index(bfield_name) : -1;
+  const double *Bpred = kb >= 0 && fluid->field_ncomp(kb) == 3 ? fluid->field_predicted(kb) : nullptr;
   // a NaN or inf field would read as "no field" (|B| > bmin is false) and silently switch the
   // diffusion off there: stop, naming the local atom that carries it
   tagint badb = 0;
@@ -452,7 +494,7 @@ void FixHypDiffDiffusion::build_tensors()
   for (int i = 0; i < nall; ++i) {
     DiffusionTensor D;
     if (align == Align::FIELD) {
-      const Vec3 Bi(B[i][0], B[i][1], B[i][2]);
+      const Vec3 Bi = Bpred ? Vec3(Bpred[3 * i], Bpred[3 * i + 1], Bpred[3 * i + 2]) : Vec3(B[i][0], B[i][1], B[i][2]);
       if (i < atom->nlocal && !badb && !std::isfinite(Bi.squaredNorm()))
         badb = atom->tag[i], badval = Bi.squaredNorm();
       D = aligned_tensor(Bi, kpar[i], kperp[i], bmin, zero_rule);
@@ -622,16 +664,9 @@ void FixHypDiffDiffusion::ensure_pair_list()
 
 void FixHypDiffDiffusion::pass_a(bool with_flux_target, bool with_grad)
 {
-  const double *ugas = fluid->u();
-  const double *h = fluid->h();
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  const double a = effective_alpha();
-  const bool need_cs = a > 0.0 && speed_rule != SpeedRule::SIGNAL;
   const bool need_grad = with_grad && reconstructs();
-  tagint badcs = 0;
-  double badu = 0.0;
-  double dtmin = std::numeric_limits<double>::infinity();
   double *sg = grad_u[0], *gG = gflux[0];    // contiguous: row i at 3 i (the sums, local atoms)
   // side j goes to local j (the fix's own list) or to any j, ghosts too (the pair style's list,
   // newton on: reverse-communicated below)
@@ -648,14 +683,29 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target, bool with_grad)
   if (ghost_sums) reverse_sums((need_grad ? 1 : 0) | (with_flux_target ? 2 : 0));
 
   // per particle: the reconstruction gradient, the Eq. 12 speed, the step limit
+  if (need_grad && recon_lesph)
+    for (int i = 0; i < nlocal; ++i) {
+      if (!(mask[i] & groupbit)) continue;
+      const Vec3 gu = unpack_symmetric(pair->cmat[i]) * Vec3(sg[3 * i], sg[3 * i + 1], sg[3 * i + 2]);
+      sg[3 * i] = gu(0), sg[3 * i + 1] = gu(1), sg[3 * i + 2] = gu(2);
+    }
+  particle_limits(fluid->u());
+}
+
+void FixHypDiffDiffusion::particle_limits(const double *ugas)
+{
+  const double *h = fluid->h();
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double a = effective_alpha();
+  const bool need_cs = a > 0.0 && speed_rule != SpeedRule::SIGNAL;
+  tagint badcs = 0;
+  double badu = 0.0;
+  double dtmin = std::numeric_limits<double>::infinity();
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) {
       vdiss[i] = 0.0;
       continue;
-    }
-    if (need_grad && recon_lesph) {
-      const Vec3 gu = unpack_symmetric(pair->cmat[i]) * Vec3(sg[3 * i], sg[3 * i + 1], sg[3 * i + 2]);
-      sg[3 * i] = gu(0), sg[3 * i + 1] = gu(1), sg[3 * i + 2] = gu(2);
     }
     double cs = 0.0;
     if (need_cs) {
@@ -676,6 +726,14 @@ void FixHypDiffDiffusion::pass_a(bool with_flux_target, bool with_grad)
                                      : " (if per-atom masses make a density contrast: pair_style "
                                        "density number keeps every particle's volume, see its doc)");
   dt_limit_local = dtmin;
+}
+
+HypDiff::ChannelPairRules FixHypDiffDiffusion::pair_rules() const
+{
+  ChannelPairRules r;
+  r.divsum = divergence_sum, r.harmonic = harmonic_density, r.reconstruct = recon;
+  r.extrema = diss_extrema, r.aligned = diss_aligned, r.alpha = effective_alpha();
+  return r;
 }
 
 template <bool FULL> void FixHypDiffDiffusion::pass_a_sums_for(bool grad, bool flux)
@@ -743,12 +801,11 @@ template <bool FULL, bool GRAD, bool FLUX> void FixHypDiffDiffusion::pass_a_sums
         Vec3 gfj;
         if constexpr (FULL) gfj = Vec3(rec[k].gf_j[0], rec[k].gf_j[1], rec[k].gf_j[2]);
         else gfj = eq8_gradient(wrj, pair->cmat[j], Vec3(-rij));
-        Vec3 Kgi, Kgj;
-        pair_conductivity_apply_both(Di, Dj, rhoi, rho[j], gfi, gfj, rule, Kgi, Kgj);
-        G.noalias() += (Vj * du) * Kgi;
         // side j: V_i (u_i - u_j) K_ji.g_ji
         const double Vi = volj ? vol_i : mi * inv_rho[j];
-        const Vec3 Gj = (-Vi * du) * Kgj;
+        Vec3 Gi, Gj;
+        conduction_pair_both(Di, Dj, rhoi, rho[j], Vj, Vi, du, gfi, gfj, rule, Gi, Gj);
+        G.noalias() += Gi;
         gG[3 * j] += Gj(0), gG[3 * j + 1] += Gj(1), gG[3 * j + 2] += Gj(2);
       }
     }
@@ -782,16 +839,14 @@ template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
   const double *gu = grad_u[0];
   const double *vd = vdiss;
   const double *mass = pmass.data();
-  const double a = effective_alpha();
-  const bool dissipate = a > 0.0, reconstruct = recon;
-  double n_active = 0.0, n_zeroed = 0.0, n_capped = 0.0;    // locals: no aliasing with dudt
   const int nlocal = atom->nlocal;
   const bool ghost_sums = shared_list;    // as in pass A
   const int nacc = ghost_sums ? nlocal + atom->nghost : nlocal;
   std::fill(dudt, dudt + nacc, 0.0);
   const double *inv_rho = inv_rho_.data();
-  const bool divsum = divergence_sum, harmonic = harmonic_density, aligned = diss_aligned;
-  const bool extrema = diss_extrema;
+  const bool aligned = diss_aligned;
+  const ChannelPairRules rules = pair_rules();
+  JumpCount count;
   const PairRecord *rec = pairs.data();
   const int *cj_list = list_j;
   const double *cw = list_w;
@@ -801,6 +856,7 @@ template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
     const Vec3 gui(gu[3 * i], gu[3 * i + 1], gu[3 * i + 2]);
     const double ui = u[i], rhoi = rho[i], vi = vd[i], taui = tau[i], mi = mass[i], inv_rhoi = inv_rho[i];
     const DiffusionTensor Di = aligned ? tensor_at(i) : DiffusionTensor();
+    const ChannelSide si{ui, Fi, gu + 3 * i, vi, taui};
     double sum = 0.0;
     const double *Ci = pair->cmat[i];
     const double hi = h[i];
@@ -818,55 +874,18 @@ template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
         rij = Vec3(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
         gbar = eq6_gradient(cw[2 * k], Ci, cw[2 * k + 1], pair->cmat[j], rij);
       }
-      const Vec3 Fj(F[3 * j], F[3 * j + 1], F[3 * j + 2]);
       const PairDensities dens = pair_densities(rhoi, rho[j], inv_rhoi, inv_rho[j]);
-      double q;
-      if (divsum) {
-        q = harmonic ? flux_divergence_pair_harmonic(1.0, dens, Fi, Fj, gbar)
-                             : flux_divergence_pair(1.0, dens, Fi, Fj, gbar);
-      } else {
-        Vec3 gf;
-        if constexpr (FULL) gf = Vec3(rec[k].gf_i[0], rec[k].gf_i[1], rec[k].gf_i[2]);
-        else gf = eq8_gradient(cw[2 * k], Ci, rij);
-        const Vec3 gj(2.0 * gbar - gf);
-        q = harmonic ? flux_divergence_pair_conjugate_harmonic(1.0, dens, Fi, Fj, gf, gj)
-                             : flux_divergence_pair_conjugate(1.0, dens, Fi, Fj, gf, gj);
-      }
-      if (dissipate) {
-        const double delta = ui - u[j];
-        double jump = delta;
-        if (reconstruct && delta != 0.0) {
-          const double ai = gui.dot(rij);
-          const double bj = gu[3 * j] * rij(0) + gu[3 * j + 1] * rij(1) + gu[3 * j + 2] * rij(2);
-          double dstar;
-          if (extrema) {
-            // Owens's ChaNGa hypcond: the term acts only where the minmod slope of the pair is 0 (the
-            // slopes disagree: a local extremum or a discontinuity), there with the whole jump
-            dstar = ai * bj <= 0.0 ? delta : 0.0;
-          } else {
-            const double phi = pair_limiter(ai, bj);
-            double ui_star, uj_star;
-            midpoint_values(ui, u[j], ai, bj, phi, ui_star, uj_star);
-            dstar = ui_star - uj_star;
-          }
-          jump = clamp_jump(delta, dstar);
-          const double sides = jlocal ? 2.0 : 1.0;    // both directions are counted
-          n_active += sides;
-          n_zeroed += jump == 0.0 ? sides : 0.0;
-          n_capped += (jump != 0.0 && std::fabs(dstar) > std::fabs(delta)) ? sides : 0.0;
-        }
-        if (jump != 0.0) {
-          double vbar = 0.5 * (vi + vd[j]);
-          if (aligned) {
-            const double r2 = rij.squaredNorm();
-            vbar = 0.5 * (aligned_dissipation_speed(Di, rij, r2, taui, vi) +
-                          aligned_dissipation_speed(tensor_at(j), rij, r2, tau[j], vd[j]));
-          }
-          const double geom = FULL ? rec[k].geom
-                                   : eq11_geometry(rij, cw[2 * k], cw[2 * k + 1], gbar, 0.5 * (hi + h[j]));
-          q += dissipation_pair(1.0, dens, a, vbar, jump, geom);
-        }
-      }
+      const ChannelSide sj{u[j], Vec3(F[3 * j], F[3 * j + 1], F[3 * j + 2]), gu + 3 * j, vd[j], tau[j]};
+      auto eq8_i = [&]() -> Vec3 {
+        if constexpr (FULL) return Vec3(rec[k].gf_i[0], rec[k].gf_i[1], rec[k].gf_i[2]);
+        else return eq8_gradient(cw[2 * k], Ci, rij);
+      };
+      auto geometry = [&]() {
+        return FULL ? rec[k].geom : eq11_geometry(rij, cw[2 * k], cw[2 * k + 1], gbar, 0.5 * (hi + h[j]));
+      };
+      const double q = channel_pair_rate<true>(
+          rules, dens, rij, gbar, si, sj, gui, eq8_i, geometry, [&]() -> const DiffusionTensor & { return Di; },
+          [&]() { return tensor_at(j); }, jlocal ? 2.0 : 1.0, count);
       sum += mass[j] * q;
       if (jlocal) dudt[j] -= mi * q;
     }
@@ -876,7 +895,7 @@ template <bool FULL> void FixHypDiffDiffusion::pass_b_pairs()
   if (held_bits)
     for (int i = 0; i < nlocal; ++i)
       if (mask[i] & held_bits) dudt[i] = 0.0;    // explicit and every RKL2 stage keep u^n
-  clamp_active += n_active, clamp_zeroed += n_zeroed, clamp_capped += n_capped;
+  clamp_active += count.active, clamp_zeroed += count.zeroed, clamp_capped += count.capped;
 }
 
 void FixHypDiffDiffusion::reverse_sums(int fields)
@@ -925,6 +944,11 @@ void FixHypDiffDiffusion::kick(double dt_kick)
 void FixHypDiffDiffusion::setup(int)
 {
   grow_arrays();
+  if (fused()) {
+    // the set-up force evaluation ran the channel (fused_prepare, fused_finish): G^0, the limit
+    if (fused_step != update->ntimestep)
+      error->all(FLERR, "fix hypdiff/diffusion {} pairs fused: the pair style did not run the channel", id);
+  } else {
   // ghosts of the field and of B (in case their property/atom does not send them to ghosts)
   comm_stage = COMM_FIELD;
   comm->forward_comm(this, 1);
@@ -937,6 +961,7 @@ void FixHypDiffDiffusion::setup(int)
   ensure_pair_list();
   pass_a(true);
   if (mode == Mode::PARABOLIC) kick(0.0);    // F = -G, consistent with what the step will use
+  }
   // a channel set up after the one with dtreset yes must still lower the step
   bool any_reset = false;
   for (auto *f : modify->get_fix_by_style("^hypdiff/diffusion$"))
@@ -958,6 +983,82 @@ void FixHypDiffDiffusion::setup(int)
 void FixHypDiffDiffusion::initial_integrate(int)
 {
   kick(0.5 * update->dt);
+  if (!fused()) return;
+  // pairs fused: the flux of the next force evaluation, F~^{n+1} = kick(F^{n+1/2}, G^n, dt/2) (G^n
+  // of the last one): before the atoms migrate, so that G^n and F^{n+1/2} are of the same atom
+  double **F = flux(), **Fp = fpred();
+  const int *mask = atom->mask;
+  const double dth = 0.5 * update->dt;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int d = 0; d < 3; ++d) Fp[i][d] = flux_kick(F[i][d], gflux[i][d], dth, tau[i]);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pairs fused (hypdiff_diffusion_module.h): the hydro's force pass asks for grad u~ in its
+   gradient pass, then for the module's inputs, runs its pair loop and hands back G^{n+1}
+------------------------------------------------------------------------- */
+
+double *FixHypDiffDiffusion::fused_gradient_target()
+{
+  grow_arrays();
+  return reconstructs() ? grad_u[0] : nullptr;
+}
+
+void FixHypDiffDiffusion::fused_prepare(DiffusionChannel &m, const double *u_state, bool corrected)
+{
+  grow_arrays();
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  refresh_atom_data();    // 1/rho of local and ghost atoms
+  // the parameters, D_i (b of the predicted field) and the limits of local atoms; their ghosts below
+  evaluate_parameters(false);
+  build_tensors(true);
+  if (reconstructs()) {
+    double *sg = grad_u[0];
+    if (recon_lesph && !corrected) {
+      // the gradient pass's plain SPH sum times C_i (C_i computed for it: correction_requested)
+      for (int i = 0; i < nlocal; ++i) {
+        const Vec3 gu = unpack_symmetric(pair->cmat[i]) * Vec3(sg[3 * i], sg[3 * i + 1], sg[3 * i + 2]);
+        sg[3 * i] = gu(0), sg[3 * i + 1] = gu(1), sg[3 * i + 2] = gu(2);
+      }
+    } else if (!recon_lesph && corrected) {
+      // recon_gradient sph with a LESPH hydro: the plain sum, one more traversal
+      const PairHypDiff::GradientField f{u_state, 1, sg, 3};
+      pair->field_gradients(&f, 1, 0, false);
+    }
+  }
+  particle_limits(u_state);    // c_s of the predicted u
+  // the set-up evaluation of a run (no kick before it): F~ = F^n
+  double **F = flux(), **Fp = fpred();
+  if (update->setupflag)
+    for (int i = 0; i < nlocal; ++i) Fp[i][0] = F[i][0], Fp[i][1] = F[i][1], Fp[i][2] = F[i][2];
+  comm_stage = COMM_FUSED;
+  comm->forward_comm(this, fused_comm_size());
+  m.mask = mask;
+  m.groupbit = groupbit;
+  m.u = u_state;
+  m.flux = fpred()[0];
+  m.grad = grad_u[0];
+  m.vdiss = vdiss;
+  m.tau = tau;
+  m.dten = dten[0];
+  m.inv_rho = inv_rho_.data();
+  m.rules = pair_rules();
+  m.tensor_rule = pair_tensor;
+  m.volume_j = volume_j;
+  m.diss_kernel = diss_kernel;
+  m.epsilon = epsilon;
+}
+
+void FixHypDiffDiffusion::fused_finish(const double *acc)
+{
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int d = 0; d < 3; ++d) gflux[i][d] = (mask[i] & groupbit) ? acc[3 * i + d] : 0.0;
+  if (!update->setupflag) ++steps_done;
+  fused_step = update->ntimestep;
 }
 
 void FixHypDiffDiffusion::post_force(int)
@@ -1175,6 +1276,16 @@ int FixHypDiffDiffusion::pack_forward_comm(int n, int *list, double *buf, int, i
       if (reconstructs()) buf[m++] = grad_u[i][0], buf[m++] = grad_u[i][1], buf[m++] = grad_u[i][2];
       buf[m++] = vdiss[i];
     }
+  } else if (comm_stage == COMM_FUSED) {
+    double **Fp = fpred();
+    const bool g = reconstructs();
+    for (int k = 0; k < n; ++k) {
+      const int i = list[k];
+      buf[m++] = Fp[i][0], buf[m++] = Fp[i][1], buf[m++] = Fp[i][2];
+      if (g) buf[m++] = grad_u[i][0], buf[m++] = grad_u[i][1], buf[m++] = grad_u[i][2];
+      buf[m++] = vdiss[i], buf[m++] = tau[i];
+      for (int c = 0; c < 5; ++c) buf[m++] = dten[i][c];
+    }
   } else if (comm_stage == COMM_FIELD) {
     const double *u = field();
     for (int k = 0; k < n; ++k) buf[m++] = u[list[k]];
@@ -1197,6 +1308,15 @@ void FixHypDiffDiffusion::unpack_forward_comm(int n, int first, double *buf)
       F[i][0] = buf[m++], F[i][1] = buf[m++], F[i][2] = buf[m++];
       if (reconstructs()) grad_u[i][0] = buf[m++], grad_u[i][1] = buf[m++], grad_u[i][2] = buf[m++];
       vdiss[i] = buf[m++];
+    }
+  } else if (comm_stage == COMM_FUSED) {
+    double **Fp = fpred();
+    const bool g = reconstructs();
+    for (int i = first; i < last; ++i) {
+      Fp[i][0] = buf[m++], Fp[i][1] = buf[m++], Fp[i][2] = buf[m++];
+      if (g) grad_u[i][0] = buf[m++], grad_u[i][1] = buf[m++], grad_u[i][2] = buf[m++];
+      vdiss[i] = buf[m++], tau[i] = buf[m++];
+      for (int c = 0; c < 5; ++c) dten[i][c] = buf[m++];
     }
   } else if (comm_stage == COMM_FIELD) {
     double *u = field();

@@ -25,6 +25,7 @@ FixStyle(hypdiff/diffusion,FixHypDiffDiffusion);
 
 #include "fix.h"
 #include "hypdiff_diffusion.h"
+#include "hypdiff_diffusion_module.h"
 #include "hypdiff_physics.h"
 
 #include <limits>
@@ -33,7 +34,7 @@ FixStyle(hypdiff/diffusion,FixHypDiffDiffusion);
 
 namespace LAMMPS_NS {
 
-class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
+class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics, public HypDiff::FusedChannel {
  public:
   FixHypDiffDiffusion(class LAMMPS *, int, char **);
   ~FixHypDiffDiffusion() override;
@@ -50,6 +51,11 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
+  // HypDiff::FusedChannel (pairs fused): the channel as a module of the hydro's pair loop
+  double *fused_gradient_target() override;
+  void fused_prepare(HypDiff::DiffusionChannel &module, const double *u_state, bool corrected) override;
+  void fused_finish(const double *acc) override;
+  bool fused() const { return pair_store == PairStore::FUSED; }
 
   // largest stable step of this channel (global), as set at the last pass A (inf before)
   double dt_limit() const;
@@ -168,14 +174,16 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   double eq11_geometry(const HypDiff::Vec3 &rij, double wri, double wrj, const HypDiff::Vec3 &gbar,
                        double hbar) const
   {
-    return HypDiff::dissipation_geometry(
-        rij, diss_kernel ? HypDiff::Vec3(0.5 * (wri * rij + wrj * rij)) : gbar, hbar, epsilon);
+    return HypDiff::eq11_geometry(diss_kernel, rij, wri, wrj, gbar, hbar, epsilon);
   }
   //  shared: the pairs the force pass of pair_style hypdiff/hydro visits (its half list, newton
   //    on: side j of a pair with a ghost j goes to the ghost and is reverse-communicated), j and
   //    the two slopes as compact, recorded by the hydro as it goes: no list of the fix's own
   //    and no neighbour search; auto's choice where the hydro moves the particles.
-  enum class PairStore { AUTO, FULL, COMPACT, SHARED };
+  //  fused: the channel is a module of the hydro's pair loop (hypdiff_diffusion_module.h): one
+  //    traversal per step, u integrated by fix hypdiff/fluid with the hydro's du/dt (a scheme of
+  //    its own: the flux of the predicted state, see doc/fix_hypdiff_diffusion.rst)
+  enum class PairStore { AUTO, FULL, COMPACT, SHARED, FUSED };
   PairStore pair_store = PairStore::AUTO;
   bool full_pairs = true;          // the layout of the current list (AUTO: full if static)
   bool shared_list = false;        // the current list is the pair style's (pairs shared)
@@ -205,19 +213,30 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics {
   double clamp_zeroed = 0.0, clamp_capped = 0.0, clamp_active = 0.0;
   bigint steps_done = 0;
 
-  enum CommStage { COMM_PASS_B, COMM_FIELD, COMM_PARAMS, COMM_BFIELD };
+  enum CommStage { COMM_PASS_B, COMM_FIELD, COMM_PARAMS, COMM_BFIELD, COMM_FUSED };
+  // pairs fused: the predicted flux F~ = kick(F^{n+1/2}, G^n, dt/2) of the next force evaluation,
+  // in d2_fpred_<field> (internal fix property/atom <fix-ID>_FPRED: it migrates with the atoms)
+  char *id_fpred = nullptr;
+  bool owns_fpred = false;
+  int index_fpred = -1;
+  bigint fused_step = -1;    // timestep of the last force evaluation that ran the channel
+  double **fpred() const;
+  int fused_comm_size() const { return reconstructs() ? 13 : 10; }
+  HypDiff::ChannelPairRules pair_rules() const;
+  // vdiss, the step limit (dt_limit_local) of local atoms from the parameters, h and u for c_s
+  void particle_limits(const double *ugas);
   void reverse_sums(int fields);   // adds the ghosts' pair sums to their owners (pairs shared)
   CommStage comm_stage = COMM_PASS_B;
 
   void parse_param(Param &p, const char *arg, const char *keyword);
   void grow_arrays();
-  void evaluate_parameters();
+  void evaluate_parameters(bool send = true);    // send: ghosts of varying parameters
   // parameters that change during a run: atom-style variables, or speed sound (u changes)
   bool varying_parameters() const
   {
     return kpar_p.ivar >= 0 || kperp_p.ivar >= 0 || tau_p.ivar >= 0 || speed_p.ivar >= 0 || speed_p.sound;
   }
-  void build_tensors();
+  void build_tensors(bool locals_only = false);    // locals_only: pairs fused (ghosts by its comm)
   void build_pair_list();
   void ensure_pair_list();
   void pass_a(bool with_flux_target, bool with_grad = true);

@@ -14,6 +14,7 @@
 #include "hypdiff_eos.h"
 #include "hypdiff_geometry.h"
 #include "hypdiff_inline.h"
+#include "hypdiff_limiter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -292,6 +293,106 @@ HYPDIFF_PAIR_INLINE double dissipation_pair(double mj, const PairDensities &d, d
                                             double jump, double geometry)
 {
   return mj * d.inv_bar * alpha * vbar * jump * geometry;
+}
+
+// ---- one pair of the channel, the same expressions for every pair loop that runs it (fix
+// hypdiff/diffusion's own passes and its module of the hydro's pair loop, pairs fused) ----
+
+// Eq. 11 geometric factor from the plain kernel gradient average (diss_kernel, fix keyword
+// diss_gradient kernel) or from the pair gradient gbar; wri = W'(r, h_i)/r, wrj = W'(r, h_j)/r
+HYPDIFF_PAIR_INLINE double eq11_geometry(bool diss_kernel, const Vec3 &rij, double wri, double wrj, const Vec3 &gbar,
+                                         double hbar, double eps)
+{
+  return dissipation_geometry(rij, diss_kernel ? Vec3(0.5 * (wri * rij + wrj * rij)) : gbar, hbar, eps);
+}
+
+// Eq. 8, both sides of one pair: G_i += V_j (u_j - u_i) K_ij.g_i, G_j += -V_i (u_j - u_i) K_ji.g_j,
+// g_i = C_i grad_i W(h_i), g_j = C_j grad_j W(h_j); Vj, Vi the volumes of the volume rule
+HYPDIFF_PAIR_INLINE void conduction_pair_both(const DiffusionTensor &Di, const DiffusionTensor &Dj, double rhoi,
+                                              double rhoj, double Vj, double Vi, double du, const Vec3 &gi,
+                                              const Vec3 &gj, PairTensorRule rule, Vec3 &Gi, Vec3 &Gj)
+{
+  Vec3 Kgi, Kgj;
+  pair_conductivity_apply_both(Di, Dj, rhoi, rhoj, gi, gj, rule, Kgi, Kgj);
+  Gi = (Vj * du) * Kgi;
+  Gj = (-Vi * du) * Kgj;
+}
+
+// What the channel's pair term is: keywords divergence, pair_density, recon, diss_select,
+// diss_aligned and the effective diss_alpha
+struct ChannelPairRules {
+  bool divsum = true, harmonic = true, reconstruct = true, extrema = false, aligned = false;
+  double alpha = 0.0;    // effective alpha (0: no Eq. 11 dissipation)
+};
+// the reconstructed jumps that were counted (fix diagnostics: zeroed and capped fractions)
+struct JumpCount {
+  double active = 0.0, zeroed = 0.0, capped = 0.0;
+};
+// One side of the pair as the channel's pair term reads it (valid for ghosts)
+struct ChannelSide {
+  double u;           // the field
+  Vec3 F;             // the flux
+  const double *gu;   // the reconstruction gradient (3; read only with recon)
+  double vdiss, tau;  // Eq. 12 speed, relaxation time
+};
+
+// q: the pair's du_i/dt per unit partner mass, Eq. 6 + Eq. 11 (side i gets m_j q, side j -m_i q:
+// antisymmetric, sum m u conserved to round-off). gbar the Eq. 6 pair gradient; eq8_i() the Eq. 8
+// gradient of side i (called only for divergence conjugate); geometry() the Eq. 11 factor (called
+// only where the jump is not 0); Di(), Dj() the tensors (diss_aligned only). COUNT: the jump
+// statistics, 'sides' per counted pair.
+template <bool COUNT, class GF, class GEOM, class TI, class TJ>
+HYPDIFF_PAIR_INLINE double channel_pair_rate(const ChannelPairRules &c, const PairDensities &dens, const Vec3 &rij,
+                                             const Vec3 &gbar, const ChannelSide &si, const ChannelSide &sj,
+                                             const Vec3 &gui, GF &&eq8_i, GEOM &&geometry, TI &&Di, TJ &&Dj,
+                                             double sides, JumpCount &count)
+{
+  double q;
+  if (c.divsum) {
+    q = c.harmonic ? flux_divergence_pair_harmonic(1.0, dens, si.F, sj.F, gbar)
+                   : flux_divergence_pair(1.0, dens, si.F, sj.F, gbar);
+  } else {
+    const Vec3 gf = eq8_i();
+    const Vec3 gj(2.0 * gbar - gf);
+    q = c.harmonic ? flux_divergence_pair_conjugate_harmonic(1.0, dens, si.F, sj.F, gf, gj)
+                   : flux_divergence_pair_conjugate(1.0, dens, si.F, sj.F, gf, gj);
+  }
+  if (c.alpha > 0.0) {
+    const double delta = si.u - sj.u;
+    double jump = delta;
+    if (c.reconstruct && delta != 0.0) {
+      const double *gu = sj.gu;
+      const double ai = gui.dot(rij);
+      const double bj = gu[0] * rij(0) + gu[1] * rij(1) + gu[2] * rij(2);
+      double dstar;
+      if (c.extrema) {
+        // Owens's ChaNGa hypcond: the term acts only where the minmod slope of the pair is 0 (the
+        // slopes disagree: a local extremum or a discontinuity), there with the whole jump
+        dstar = ai * bj <= 0.0 ? delta : 0.0;
+      } else {
+        const double phi = pair_limiter(ai, bj);
+        double ui_star, uj_star;
+        midpoint_values(si.u, sj.u, ai, bj, phi, ui_star, uj_star);
+        dstar = ui_star - uj_star;
+      }
+      jump = clamp_jump(delta, dstar);
+      if constexpr (COUNT) {
+        count.active += sides;
+        count.zeroed += jump == 0.0 ? sides : 0.0;
+        count.capped += (jump != 0.0 && std::fabs(dstar) > std::fabs(delta)) ? sides : 0.0;
+      }
+    }
+    if (jump != 0.0) {
+      double vbar = 0.5 * (si.vdiss + sj.vdiss);
+      if (c.aligned) {
+        const double r2 = rij.squaredNorm();
+        vbar = 0.5 * (aligned_dissipation_speed(Di(), rij, r2, si.tau, si.vdiss) +
+                      aligned_dissipation_speed(Dj(), rij, r2, sj.tau, sj.vdiss));
+      }
+      q += dissipation_pair(1.0, dens, c.alpha, vbar, jump, geometry());
+    }
+  }
+  return q;
 }
 
 // Courant-like step limits (physics.md §3, prototype-findings §6, tools/stability):

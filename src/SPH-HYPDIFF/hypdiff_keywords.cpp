@@ -29,7 +29,7 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> ENUMS = {
     {"bzero", {"none", "isotropic"}},
     {"dtensor", {"harmonic", "mean", "own"}},
     {"volume", {"rhoj", "rhoi"}},
-    {"pairs", {"auto", "full", "compact", "shared"}},
+    {"pairs", {"auto", "full", "compact", "shared", "fused"}},
     {"pair_density", {"harmonic", "own"}},
     {"divergence", {"sum", "conjugate"}},
     {"vdiss", {"min", "sound", "signal", "kappa"}},

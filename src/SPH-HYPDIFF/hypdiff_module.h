@@ -11,6 +11,8 @@
                                 adds its force on i (the force on j is the exact negative) and
                                 du/dt of both sides to terms, and its sums of both sides to
                                 acc_i[0..NACC), acc_j[0..NACC);
+     PARTS                      true: the loop forms gbar from its one-sided parts
+                                (pair_gradient_parts) and hands them to the module;
      step_limit(acc_i, h_i, courant)
                                 its explicit step limit of atom i from its sums (inf if none).
    The hydro's loop is a template over the module type: NoModule (no module declared) compiles to
@@ -39,6 +41,10 @@ struct PairVisit {
   double hbar;      // (h_i + h_j)/2
   Vec3 vij;         // velocity difference of the force pass's (predicted) state
   double mi, mj, rhoi, rhoj;
+  int i, j;         // the atoms (local i; j local or ghost): a module's own per-atom inputs
+  // the one-sided parts of gbar, C_i r_ij and C_j r_ij (r_ij with SPH), for a module with
+  // PARTS = true (nullptr otherwise): gbar = wi Ci_r + wj Cj_r, C_i grad_i W(h_i) = 2 wi Ci_r
+  const PairGradientParts *parts;
 };
 
 // What a module's pair function adds for both sides of one visit.
@@ -50,6 +56,7 @@ struct PairTerms {
 // The absent module: no sums, no pair term, no step limit. Its calls compile to nothing.
 struct NoModule {
   static constexpr int NACC = 0;
+  static constexpr bool PARTS = false;    // the visit carries gbar's one-sided parts
   HYPDIFF_PAIR_INLINE void pair(const PairVisit &, PairTerms &, double *, double *) const {}
   double step_limit(const double *, double, double) const { return std::numeric_limits<double>::infinity(); }
 };

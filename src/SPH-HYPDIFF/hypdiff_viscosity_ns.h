@@ -31,6 +31,7 @@ namespace HypDiff {
 
 struct ShearViscosity {
   static constexpr int NACC = 1;    // lambda_i = sum_j c_ij (the step limit's rate)
+  static constexpr bool PARTS = false;
   double nu = 0.0;                  // kinematic viscosity (length^2/time), constant
 
   HYPDIFF_PAIR_INLINE void pair(const PairVisit &p, PairTerms &t, double *acc_i, double *acc_j) const

@@ -24,7 +24,12 @@ PairStyle(hypdiff,PairHypDiff);
 #include "my_page.h"
 #include "pair.h"
 
+#include <string>
 #include <vector>
+
+namespace HypDiff {
+class FusedChannel;
+}
 
 namespace LAMMPS_NS {
 namespace HypDiffKeywords {
@@ -97,6 +102,14 @@ class PairHypDiff : public Pair {
   bool share_pairs_requested = false;
   SharedPairs shared_pairs;
   virtual bool provides_shared_pairs() const { return false; }
+  // a style whose pair loop can run a diffusion channel as its module (fix hypdiff/diffusion
+  // pairs fused) takes it (at every init, after its init_style) and returns true; false with
+  // the reason otherwise
+  virtual bool attach_channel(HypDiff::FusedChannel *, std::string &why)
+  {
+    why = "it has no pair loop with modules (pairs fused needs pair_style hypdiff/hydro)";
+    return false;
+  }
 
   // Every pair of atom types must reach this style (the SPH sums need every neighbour): under
   // pair_style hybrid a type pair given to another sub-style, or to none, is skipped in this

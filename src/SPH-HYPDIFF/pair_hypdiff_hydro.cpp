@@ -32,7 +32,7 @@ PairHypDiffHydro::PairHypDiffHydro(LAMMPS *lmp) : PairHypDiff(lmp)
 {
   comm_forward = 19;    // the largest stage: M_v, Balsara f, M_B (mhd yes, recon yes)
   // du/dt (and dB/dt, the resistive rate with mhd yes) of ghosts, and the module's sums
-  comm_reverse = 5 + HypDiff::ShearViscosity::NACC;
+  comm_reverse = 5 + std::max(HypDiff::ShearViscosity::NACC, HypDiff::DiffusionChannel::NACC);
   // compute pair hypdiff/hydro: [1] thermal energy sum m u, [2] magnetic energy sum m B^2/(2 rho)
   nextra = 2;
   pvector = new double[nextra];
@@ -129,14 +129,10 @@ void PairHypDiffHydro::init_style()
                "with x and v)");
   // LESPH pair gradients need C_j of ghosts
   if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
-  // the pair loop's instance for this scene, once
-  if (gradient == Gradient::LESPH) {
-    if (recon) pair_loop_fn = mhd ? select_module<true, true, true>() : select_module<true, true, false>();
-    else pair_loop_fn = mhd ? select_module<true, false, true>() : select_module<true, false, false>();
-  } else {
-    if (recon) pair_loop_fn = mhd ? select_module<false, true, true>() : select_module<false, true, false>();
-    else pair_loop_fn = mhd ? select_module<false, false, true>() : select_module<false, false, false>();
-  }
+  // the pair loop's instance for this scene, once (again when a channel attaches itself)
+  channel = nullptr;
+  module = shear_viscosity.nu > 0.0 ? Module::SHEAR_VISCOSITY : Module::NONE;
+  select_loop();
   field_B = field_psi = -1;
   field_alpha = field_shock = -1;
   if (av_switch == AVSwitch::GASOLINE2) {
@@ -154,6 +150,35 @@ void PairHypDiffHydro::init_style()
                  "defined after the pair style: re-issue the pair_style command)", fluid->id,
                  field_B < 0 ? "B" : "psi");
   }
+}
+
+void PairHypDiffHydro::select_loop()
+{
+  if (gradient == Gradient::LESPH) {
+    if (recon) pair_loop_fn = mhd ? select_module<true, true, true>() : select_module<true, true, false>();
+    else pair_loop_fn = mhd ? select_module<true, false, true>() : select_module<true, false, false>();
+  } else {
+    if (recon) pair_loop_fn = mhd ? select_module<false, true, true>() : select_module<false, true, false>();
+    else pair_loop_fn = mhd ? select_module<false, false, true>() : select_module<false, false, false>();
+  }
+}
+
+// fix hypdiff/diffusion pairs fused: its channel becomes the loop's module
+bool PairHypDiffHydro::attach_channel(HypDiff::FusedChannel *c, std::string &why)
+{
+  if (module == Module::SHEAR_VISCOSITY) {
+    why = fmt::format("pair_style {} has a module already (nu {}: one module per pair loop)", force->pair_style,
+                      shear_viscosity.nu);
+    return false;
+  }
+  if (channel && channel != c) {
+    why = "another fix hypdiff/diffusion runs in the hydro's pair loop already (one fused channel per loop)";
+    return false;
+  }
+  channel = c;
+  module = Module::DIFFUSION;
+  select_loop();
+  return true;
 }
 
 // the engine's passes (h, rho, C_i, gradients) need every neighbour of i: the full list (id 0);
@@ -299,9 +324,10 @@ void PairHypDiffHydro::gradient_pass()
   const bool gasoline2 = av_switch == AVSwitch::GASOLINE2;
   const bool need_vgrad = av_switch != AVSwitch::NONE || recon || (mhd && clean);
   const bool moments = correction_requested && folds_correction();
-  if (!need_vgrad && !mhd && !moments) return;
+  double *ugrad = channel ? channel->fused_gradient_target() : nullptr;    // grad u~ of a fused channel
+  if (!need_vgrad && !mhd && !moments && !ugrad) return;
   const bool lesph = gradient == Gradient::LESPH;
-  GradientField fields[4];
+  GradientField fields[5];
   int nf = 0;
   if (need_vgrad) fields[nf++] = {vstate[0], 3, vgrad[0], 10};
   if (mhd) fields[nf++] = {bstate[0], 3, bgrad[0], 9};
@@ -314,6 +340,7 @@ void PairHypDiffHydro::gradient_pass()
     pgrad.resize(static_cast<size_t>(atom->nlocal) * 3);
     fields[nf++] = {pres.data(), 1, pgrad.data(), 3};
   }
+  if (ugrad) fields[nf++] = {ustate, 1, ugrad, 3};
   field_gradients(fields, nf, 0, lesph);
   if (moments) {
     // grad x = sum_j V_j (x_j - x_i) grad_i W_ij = -sum_j V_j w_ij r_ij r_ij^T = C_i^-1, the
@@ -458,6 +485,7 @@ template <bool LESPH, bool RECON, bool MHD> PairHypDiffHydro::PairLoop PairHypDi
 {
   switch (module) {
     case Module::SHEAR_VISCOSITY: return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, ShearViscosity>;
+    case Module::DIFFUSION: return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, DiffusionChannel>;
     case Module::NONE: break;
   }
   return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, NoModule>;
@@ -533,7 +561,7 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
       // the pair gradient; with MHD from its one-sided parts, which the cleaning needs apart
       PairGradientParts parts;
       Vec3 gbar;
-      if constexpr (MHD) {
+      if constexpr (MHD || X::PARTS) {
         parts = pair_gradient_parts<LESPH>(Ci, cmat[j], rij);
         gbar = parts.gbar(wi, wj);
       } else {
@@ -565,7 +593,7 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
       dudt_hydro[j] += p.du_j;
       if constexpr (WITH_MODULE) {
         // the module sees the visit's geometry and state, computed once above
-        const PairVisit visit{rij, r, wi, wj, gbar, hbar, vij, mi, mj, rhoi, rho[j]};
+        const PairVisit visit{rij, r, wi, wj, gbar, hbar, vij, mi, mj, rhoi, rho[j], i, j, X::PARTS ? &parts : nullptr};
         PairTerms t;
         mod.pair(visit, t, acc + static_cast<size_t>(i) * X::NACC, acc + static_cast<size_t>(j) * X::NACC);
         fpair += t.f_i;
@@ -1126,9 +1154,12 @@ void PairHypDiffHydro::force_pass(int, int)
   }
   gradient_pass();
 
+  // a fused channel's per-atom inputs (its ghosts in one forward comm of the fix)
+  if (channel) channel->fused_prepare(diffusion_module, ustate, gradient == Gradient::LESPH);
   if (module_nacc() > 0) module_acc.assign(static_cast<size_t>(nall) * module_nacc(), 0.0);
   (this->*pair_loop_fn)();
   comm->reverse_comm(this);
+  if (channel) channel->fused_finish(module_acc.data());
   dt_module_local = std::numeric_limits<double>::infinity();
   if (module == Module::SHEAR_VISCOSITY) module_step_limit<ShearViscosity>(fluid->h());
   if (mhd && resist_alpha > 0.0) {

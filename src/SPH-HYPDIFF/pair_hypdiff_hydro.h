@@ -24,6 +24,7 @@ PairStyle(hypdiff/hydro,PairHypDiffHydro);
 #ifndef LMP_PAIR_HYPDIFF_HYDRO_H
 #define LMP_PAIR_HYPDIFF_HYDRO_H
 
+#include "hypdiff_diffusion_module.h"
 #include "hypdiff_module.h"
 #include "hypdiff_physics.h"
 #include "hypdiff_viscosity_ns.h"
@@ -85,7 +86,12 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   // ---- the scene's module of the pair loop (hypdiff_module.h); none unless declared ----
   // nu > 0: physical shear viscosity with a constant kinematic viscosity (hypdiff_viscosity_ns.h)
   HypDiff::ShearViscosity shear_viscosity;
-  enum class Module { NONE, SHEAR_VISCOSITY };
+  // a diffusion channel of u run in this loop (fix hypdiff/diffusion pairs fused attaches itself
+  // in its init; hypdiff_diffusion_module.h): its module's inputs are the fix's
+  HypDiff::DiffusionChannel diffusion_module;
+  HypDiff::FusedChannel *channel = nullptr;
+  bool attach_channel(HypDiff::FusedChannel *c, std::string &why) override;
+  enum class Module { NONE, SHEAR_VISCOSITY, DIFFUSION };
   Module module = Module::NONE;
   double dt_module_local = std::numeric_limits<double>::infinity();    // its step limit (this rank)
 
@@ -147,9 +153,16 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   template <class X> X module_instance() const
   {
     if constexpr (std::is_same_v<X, HypDiff::ShearViscosity>) return shear_viscosity;
+    else if constexpr (std::is_same_v<X, HypDiff::DiffusionChannel>) return diffusion_module;
     else return X{};
   }
-  int module_nacc() const { return module == Module::SHEAR_VISCOSITY ? HypDiff::ShearViscosity::NACC : 0; }
+  int module_nacc() const
+  {
+    return module == Module::SHEAR_VISCOSITY ? HypDiff::ShearViscosity::NACC
+        : module == Module::DIFFUSION        ? HypDiff::DiffusionChannel::NACC
+                                             : 0;
+  }
+  void select_loop();    // pair_loop_fn for this scene's variant and module
   std::vector<double> module_acc;    // the module's per-atom sums (NACC per atom, local + ghost)
   template <class X> void module_step_limit(const double *h);
   // the per-atom inputs before the pair loop; the rates, signal speeds and step limits after it;
