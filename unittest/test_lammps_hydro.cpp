@@ -6,6 +6,7 @@
 #include "group.h"
 #include "force.h"
 #include "pair_hypdiff.h"
+#include "pair_hypdiff_hydro.h"
 #include "lmp_fixture.h"
 #include "modify.h"
 
@@ -411,7 +412,7 @@ TEST_P(HoldWithChannel, ReservoirKeepsItsValueAgainstTheDiffusion)
   EXPECT_GT(r.free_du, 1e-3);    // the jump conducts in the free atoms
 }
 INSTANTIATE_TEST_SUITE_P(Closures, HoldWithChannel,
-                         ::testing::Values("tau 0.1", "mode parabolic sts rkl2"));
+                         ::testing::Values("tau 0.1", "mode parabolic sts rkl2", "tau 0.1 pairs fused"));
 
 // a point blast on the test glass: the hot centre empties and its h grows past the first
 // cutoff; returns the final positions (by tag) and the cutoff reached
@@ -591,6 +592,30 @@ INSTANTIATE_TEST_SUITE_P(
                  "av_switch gasoline2: define fix hypdiff/fluid before the pair style"},
         BadHydro{"nu", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass nu -0.5"},
                  "nu must be >= 0, got -0.5"},
+        // fix hypdiff/diffusion pairs fused: a hyperbolic channel of u in a moving gas of the hydro only
+        BadHydro{"fused_static",
+                 {"fix f all hypdiff/fluid static yes", "pair_style hypdiff neighbors 64", "pair_coeff * *",
+                  "set group all d_u 1", "fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs fused",
+                  "run 0 post no"},
+                 "pairs fused: the particles are static"},
+        BadHydro{"fused_parabolic", {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic align isotropic pairs fused"},
+                 "pairs fused needs mode hyperbolic"},
+        BadHydro{"fused_sts", {"fix d all hypdiff/diffusion kappa_par 1 mode parabolic sts rkl2 align isotropic pairs fused"},
+                 "pairs fused needs mode hyperbolic"},
+        BadHydro{"fused_field",
+                 {"fix c all property/atom d_c ghost yes",
+                  "fix d all hypdiff/diffusion field c kappa_par 1 tau 1 align isotropic pairs fused"},
+                 "pairs fused needs field u"},
+        BadHydro{"fused_no_module",
+                 {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff neighbors 64", "pair_coeff * *",
+                  "set group all d_u 1", "fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs fused",
+                  "run 0 post no"},
+                 "pairs fused: pair_style hypdiff cannot run the channel: it has no pair loop with modules"},
+        BadHydro{"fused_with_nu",
+                 {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass nu 0.2",
+                  "pair_coeff * *", "set group all d_u 1",
+                  "fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs fused", "run 0 post no"},
+                 "has a module already (nu 0.2"},
         BadHydro{"unknown_keyword", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass viscosity 1"},
                  "gamma, av_alpha, av_beta, av_switch, av_soft, av_alpha_max, av_decay, recon, courant"},
         BadHydro{"static_hydro",
@@ -680,4 +705,116 @@ TEST(Hydro, NonFiniteVelocityIsNamedOnItsAtom)
     msg = e.what();
   }
   EXPECT_NE(msg.find("pair_style hypdiff/hydro: atom 17 has a non-finite velocity v = ("), std::string::npos) << msg;
+}
+
+// ---------------------------------------------------------------------------------------------
+// fix hypdiff/diffusion pairs fused (issue 22): the channel as a module of the hydro's pair loop
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+const std::string FUSED = "fix d all hypdiff/diffusion kappa_par 0.3 tau 0.5 align isotropic";
+struct FusedCase {
+  const char *name, *pair_args, *fix_args;
+};
+}    // namespace
+
+// the pair terms conserve momentum to round-off and the energy sum m (v^2/2 + u) to the KDK's
+// time error (the channel's du/dt is antisymmetric per pair; the fluid integrates it), as the
+// hydro alone (HydroConservation) and as pairs shared
+class FusedConservation : public ::testing::TestWithParam<FusedCase> {};
+TEST_P(FusedConservation, MomentumToRoundOffEnergyToTimeError)
+{
+  const auto &c = GetParam();
+  double err[2];
+  for (int k = 0; k < 2; ++k) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "fix fl all hypdiff/fluid integrate yes",
+            std::string("pair_style hypdiff/hydro density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6 ") + c.pair_args,
+            "pair_coeff * *", "variable u0 atom 1.0+0.5*sin(2*PI*x/10)*cos(2*PI*y/10)+(z>5)", "set group all d_u v_u0",
+            "variable vx0 atom 0.3*sin(2*PI*y/10)", "variable vy0 atom 0.2*cos(2*PI*z/10)",
+            "variable vz0 atom 0.1*sin(2*PI*x/10)", "velocity all set v_vx0 v_vy0 v_vz0",
+            FUSED + " " + c.fix_args + (k ? " pairs fused" : " pairs shared"),
+            "variable mvx atom mass*vx", "variable mvy atom mass*vy", "variable mvz atom mass*vz",
+            "variable e atom mass*(0.5*(vx*vx+vy*vy+vz*vz)+d_u)", "compute p all reduce sum v_mvx v_mvy v_mvz v_e",
+            "thermo_style custom step dt c_p[*]", "run 0 post no"});
+    const double p0[3] = {l.eval("c_p[1]"), l.eval("c_p[2]"), l.eval("c_p[3]")};
+    const double e0 = l.eval("c_p[4]");
+    l.cmd("run 40 post no");
+    for (int d = 0; d < 3; ++d)
+      EXPECT_NEAR(l.eval("c_p[" + std::to_string(d + 1) + "]"), p0[d], 1e-12) << c.name << " dim " << d;
+    err[k] = (l.eval("c_p[4]") - e0) / e0;
+    EXPECT_GT(l.eval("time"), 0.5) << c.name;
+    EXPECT_GT(l.eval("f_d[8]"), 39.0) << c.name;    // the channel ran (steps done)
+  }
+  std::printf("[ MEASURE  ] %s: energy error over 40 steps: shared %.3e, fused %.3e\n", c.name, err[0], err[1]);
+  EXPECT_LT(std::fabs(err[1]), 2e-3) << c.name;
+  EXPECT_LT(std::fabs(err[1]), 3.0 * std::fabs(err[0]) + 1e-6) << c.name;
+}
+INSTANTIATE_TEST_SUITE_P(
+    Fused, FusedConservation,
+    ::testing::Values(FusedCase{"lesph_recon", "gradient lesph recon yes", ""},
+                      FusedCase{"gdsph", "gradient sph recon no", ""},
+                      FusedCase{"lesph_recon_sph_slopes", "gradient lesph recon yes", "recon_gradient sph"},
+                      FusedCase{"lesph_conjugate_extrema", "gradient lesph recon no", "divergence conjugate diss_select extrema"},
+                      FusedCase{"gdsph_aligned_own", "gradient sph recon yes", "diss_aligned yes dtensor own volume rhoi pair_density own"}),
+    [](const auto &info) { return std::string(info.param.name); });
+
+// in a gas at rest the hydro's pair terms vanish (v_ij = 0): the pair loop's du/dt is the
+// channel's alone, and sum m du/dt = 0 to round-off (sum m u kept by the channel)
+TEST(FusedChannel, SumOfMassTimesUKeptAtRest)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"neighbor 0.5 bin", "fix fl all hypdiff/fluid integrate yes",
+          "pair_style hypdiff/hydro density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6", "pair_coeff * *",
+          "variable u0 atom 1.0+0.5*sin(2*PI*x/10)+(z>5)", "set group all d_u v_u0", "velocity all set 0 0 0",
+          FUSED + " pairs fused", "run 0 post no"});
+  auto *pair = dynamic_cast<LAMMPS_NS::PairHypDiffHydro *>(l.lmp->force->pair);
+  ASSERT_NE(pair, nullptr);
+  double s = 0.0, sabs = 0.0;
+  for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+    const double m = pair->mass_of(i);
+    s += m * pair->dudt_hydro[i];
+    sabs += std::fabs(m * pair->dudt_hydro[i]);
+  }
+  std::printf("[ MEASURE  ] at rest: sum m du/dt = %.3e of sum |m du/dt| = %.3e\n", s, sabs);
+  EXPECT_GT(sabs, 1e-3);
+  EXPECT_LT(std::fabs(s), 1e-13 * sabs);
+}
+
+// the same scene with pairs shared and pairs fused at a fixed step: their difference is O(dt)
+// (pairs shared updates u by forward Euler in post_force, pairs fused through the fluid's KDK
+// with the predicted flux), at rest and in a moving gas; halving the step halves it
+TEST(FusedChannel, AgreesWithSharedToFirstOrderInTheStep)
+{
+  auto run = [](const std::string &pairs, double vel, double dt) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "fix fl all hypdiff/fluid integrate yes dt fixed",
+            "timestep " + std::to_string(dt),
+            "pair_style hypdiff/hydro recon no density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6", "pair_coeff * *",
+            "variable u0 atom 1.0+0.5*sin(2*PI*x/10)", "set group all d_u v_u0",
+            "variable vx0 atom " + std::to_string(vel) + "*sin(2*PI*y/10)", "velocity all set v_vx0 0 0",
+            FUSED + " pairs " + pairs, "run " + std::to_string(static_cast<int>(std::lround(2.0 / dt))) + " post no"});
+    std::vector<double> u(l.lmp->atom->natoms);
+    int flag, cols;
+    const int iu = l.lmp->atom->find_custom("u", flag, cols);
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i) u[l.lmp->atom->tag[i] - 1] = l.lmp->atom->dvector[iu][i];
+    return u;
+  };
+  for (double vel : {0.0, 0.3}) {
+    double diff[2];
+    for (int k = 0; k < 2; ++k) {
+      const double dt = k ? 0.05 : 0.1;
+      const auto a = run("shared", vel, dt), b = run("fused", vel, dt);
+      diff[k] = 0.0;
+      for (size_t i = 0; i < a.size(); ++i) diff[k] = std::max(diff[k], std::fabs(a[i] - b[i]));
+    }
+    std::printf("[ MEASURE  ] v %.1f: max |u_fused - u_shared| dt 0.1 %.3e, dt 0.05 %.3e (ratio %.2f)\n", vel, diff[0],
+                diff[1], diff[0] / diff[1]);
+    EXPECT_GT(diff[1], 0.0);
+    EXPECT_LT(diff[1], 3e-3);
+    EXPECT_GT(diff[0] / diff[1], 1.7);
+  }
 }
