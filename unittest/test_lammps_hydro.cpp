@@ -818,3 +818,29 @@ TEST(FusedChannel, AgreesWithSharedToFirstOrderInTheStep)
     EXPECT_GT(diff[0] / diff[1], 1.7);
   }
 }
+
+// a run continued (run 10, run 10) is the run of 20 steps to round-off: the set-up evaluation of
+// the second run keeps the predicted flux of the last step (as the fluid keeps its predicted
+// state). Measured: 4e-16 (the hydro alone 1.8e-15, from the set-up's rebuilt lists; pairs
+// shared 9e-5, its set-up recomputes G from u^n)
+TEST(FusedChannel, ContinuedRunIsTheSameRun)
+{
+  auto run = [](const std::vector<std::string> &runs) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({"neighbor 0.5 bin", "neigh_modify every 1 delay 0 check yes", "fix fl all hypdiff/fluid integrate yes",
+            "pair_style hypdiff/hydro density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6", "pair_coeff * *",
+            "variable u0 atom 1.0+0.5*sin(2*PI*x/10)", "set group all d_u v_u0",
+            "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0", FUSED + " pairs fused"});
+    l.cmds(runs);
+    std::vector<double> u(l.lmp->atom->natoms);
+    int flag, cols;
+    const int iu = l.lmp->atom->find_custom("u", flag, cols);
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i) u[l.lmp->atom->tag[i] - 1] = l.lmp->atom->dvector[iu][i];
+    return u;
+  };
+  const auto one = run({"run 20 post no"}), two = run({"run 10 post no", "run 10 post no"});
+  double diff = 0.0;
+  for (size_t i = 0; i < one.size(); ++i) diff = std::max(diff, std::fabs(one[i] - two[i]));
+  EXPECT_LT(diff, 1e-13);
+}

@@ -1030,9 +1030,10 @@ void FixHypDiffDiffusion::fused_prepare(DiffusionChannel &m, const double *u_sta
     }
   }
   particle_limits(u_state);    // c_s of the predicted u
-  // the set-up evaluation of a run (no kick before it): F~ = F^n
+  // the set-up evaluation of a run (no kick before it): F~ = F^n, unless the run continues the
+  // last one's final step (then F~ of that step's evaluation is kept: the runs continue exactly)
   double **F = flux(), **Fp = fpred();
-  if (update->setupflag)
+  if (update->setupflag && fused_step != update->ntimestep)
     for (int i = 0; i < nlocal; ++i) Fp[i][0] = F[i][0], Fp[i][1] = F[i][1], Fp[i][2] = F[i][2];
   comm_stage = COMM_FUSED;
   comm->forward_comm(this, fused_comm_size());
