@@ -1035,17 +1035,25 @@ void FixHypDiffDiffusion::fused_prepare(DiffusionChannel &m, const double *u_sta
   double **F = flux(), **Fp = fpred();
   if (update->setupflag && fused_step != update->ntimestep)
     for (int i = 0; i < nlocal; ++i) Fp[i][0] = F[i][0], Fp[i][1] = F[i][1], Fp[i][2] = F[i][2];
+  // the records: of local atoms here, of ghosts by one forward comm (F~ .. D), the rest from
+  // what every rank has (1/rho, u~, the group)
+  using R = ChannelRecord;
+  const int nall = nlocal + atom->nghost;
+  fused_rec.resize(static_cast<size_t>(atom->nmax) * R::SIZE);
+  const bool g = reconstructs();
+  for (int i = 0; i < nlocal; ++i) {
+    double *r = &fused_rec[static_cast<size_t>(i) * R::SIZE];
+    for (int d = 0; d < 3; ++d) r[R::F + d] = Fp[i][d], r[R::GRAD + d] = g ? grad_u[i][d] : 0.0;
+    r[R::VDISS] = vdiss[i], r[R::TAU] = tau[i];
+    for (int c = 0; c < 5; ++c) r[R::B + c] = dten[i][c];
+  }
   comm_stage = COMM_FUSED;
-  comm->forward_comm(this, fused_comm_size());
-  m.mask = mask;
-  m.groupbit = groupbit;
-  m.u = u_state;
-  m.flux = fpred()[0];
-  m.grad = grad_u[0];
-  m.vdiss = vdiss;
-  m.tau = tau;
-  m.dten = dten[0];
-  m.inv_rho = inv_rho_.data();
+  comm->forward_comm(this, R::COMM);
+  for (int i = 0; i < nall; ++i) {
+    double *r = &fused_rec[static_cast<size_t>(i) * R::SIZE];
+    r[R::INV_RHO] = inv_rho_[i], r[R::U] = u_state[i], r[R::IN_GROUP] = (mask[i] & groupbit) ? 1.0 : 0.0;
+  }
+  m.rec = fused_rec.data();
   m.rules = pair_rules();
   m.tensor_rule = pair_tensor;
   m.volume_j = volume_j;
@@ -1278,14 +1286,9 @@ int FixHypDiffDiffusion::pack_forward_comm(int n, int *list, double *buf, int, i
       buf[m++] = vdiss[i];
     }
   } else if (comm_stage == COMM_FUSED) {
-    double **Fp = fpred();
-    const bool g = reconstructs();
     for (int k = 0; k < n; ++k) {
-      const int i = list[k];
-      buf[m++] = Fp[i][0], buf[m++] = Fp[i][1], buf[m++] = Fp[i][2];
-      if (g) buf[m++] = grad_u[i][0], buf[m++] = grad_u[i][1], buf[m++] = grad_u[i][2];
-      buf[m++] = vdiss[i], buf[m++] = tau[i];
-      for (int c = 0; c < 5; ++c) buf[m++] = dten[i][c];
+      const double *r = &fused_rec[static_cast<size_t>(list[k]) * ChannelRecord::SIZE];
+      for (int c = 0; c < ChannelRecord::COMM; ++c) buf[m++] = r[c];
     }
   } else if (comm_stage == COMM_FIELD) {
     const double *u = field();
@@ -1311,13 +1314,9 @@ void FixHypDiffDiffusion::unpack_forward_comm(int n, int first, double *buf)
       vdiss[i] = buf[m++];
     }
   } else if (comm_stage == COMM_FUSED) {
-    double **Fp = fpred();
-    const bool g = reconstructs();
     for (int i = first; i < last; ++i) {
-      Fp[i][0] = buf[m++], Fp[i][1] = buf[m++], Fp[i][2] = buf[m++];
-      if (g) grad_u[i][0] = buf[m++], grad_u[i][1] = buf[m++], grad_u[i][2] = buf[m++];
-      vdiss[i] = buf[m++], tau[i] = buf[m++];
-      for (int c = 0; c < 5; ++c) dten[i][c] = buf[m++];
+      double *r = &fused_rec[static_cast<size_t>(i) * ChannelRecord::SIZE];
+      for (int c = 0; c < ChannelRecord::COMM; ++c) r[c] = buf[m++];
     }
   } else if (comm_stage == COMM_FIELD) {
     double *u = field();
@@ -1336,5 +1335,6 @@ double FixHypDiffDiffusion::memory_usage()
       static_cast<double>(pairs.capacity()) * sizeof(PairRecord) +
       static_cast<double>(pair_j.capacity()) * sizeof(int) +
       static_cast<double>(pair_w.capacity()) * sizeof(double) +
-      static_cast<double>(pair_first.capacity() + pair_num.capacity()) * sizeof(int);
+      static_cast<double>(pair_first.capacity() + pair_num.capacity()) * sizeof(int) +
+      static_cast<double>(fused_rec.capacity()) * sizeof(double);
 }

@@ -221,7 +221,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics, public Hyp
   int index_fpred = -1;
   bigint fused_step = -1;    // timestep of the last force evaluation that ran the channel
   double **fpred() const;
-  int fused_comm_size() const { return reconstructs() ? 13 : 10; }
+  std::vector<double> fused_rec;    // the module's per-atom records (HypDiff::ChannelRecord)
   HypDiff::ChannelPairRules pair_rules() const;
   // vdiss, the step limit (dt_limit_local) of local atoms from the parameters, h and u for c_s
   void particle_limits(const double *ugas);

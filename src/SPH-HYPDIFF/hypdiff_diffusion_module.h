@@ -24,56 +24,71 @@
 
 namespace HypDiff {
 
+// The per-atom record the module reads (local + ghost), one per atom so that a pair loads two
+// cache lines of j instead of one from each of seven arrays
+struct ChannelRecord {
+  enum {
+    F = 0,         // F~ (3)
+    GRAD = 3,      // grad u~ (3)
+    VDISS = 6,     // Eq. 12 speed
+    TAU = 7,
+    B = 8,         // D: b (3), kpar, kperp
+    KPAR = 11,
+    KPERP = 12,
+    INV_RHO = 13,
+    U = 14,        // u~
+    IN_GROUP = 15, // 1 in the fix's group, else 0
+    SIZE = 16,
+    COMM = 13      // what the forward comm sends: F~ .. D (the rest is known on every rank)
+  };
+};
+
 struct DiffusionChannel {
   static constexpr int NACC = 3;        // G_i = (rho D.grad u~)_i, the Eq. 8 sum
   static constexpr bool PARTS = true;   // Eq. 8 needs C_i grad_i W(h_i) and C_j grad_j W(h_j)
-  // per-atom inputs, local + ghost (set by the fix before each loop)
-  const int *mask = nullptr;
-  int groupbit = 0;
-  const double *u = nullptr;        // u~ (the hydro's force-pass state)
-  const double *flux = nullptr;     // F~, 3 per atom
-  const double *grad = nullptr;     // grad u~, 3 per atom (read with recon)
-  const double *vdiss = nullptr;    // Eq. 12 speed
-  const double *tau = nullptr;
-  const double *dten = nullptr;     // b (3), kpar, kperp: 5 per atom
-  const double *inv_rho = nullptr;
+  const double *rec = nullptr;          // ChannelRecord::SIZE per atom, local + ghost (the fix's)
   ChannelPairRules rules;
   PairTensorRule tensor_rule = PairTensorRule::HARMONIC;
   bool volume_j = true, diss_kernel = true;
   double epsilon = 0.01;
 
-  DiffusionTensor tensor(int i) const
+  static DiffusionTensor tensor(const double *a)
   {
-    const double *d = dten + 5 * static_cast<size_t>(i);
     DiffusionTensor D;
-    D.b = Vec3(d[0], d[1], d[2]), D.kpar = d[3], D.kperp = d[4];
+    D.b = Vec3(a[ChannelRecord::B], a[ChannelRecord::B + 1], a[ChannelRecord::B + 2]);
+    D.kpar = a[ChannelRecord::KPAR], D.kperp = a[ChannelRecord::KPERP];
     return D;
   }
 
   HYPDIFF_PAIR_INLINE void pair(const PairVisit &p, PairTerms &t, double *acc_i, double *acc_j) const
   {
-    const int i = p.i, j = p.j;
-    if (!(mask[i] & groupbit) || !(mask[j] & groupbit)) return;
+    using R = ChannelRecord;
+    const double *a = rec + static_cast<size_t>(p.i) * R::SIZE, *b = rec + static_cast<size_t>(p.j) * R::SIZE;
+    if (a[R::IN_GROUP] * b[R::IN_GROUP] == 0.0) return;
     const double wri = 2.0 * p.wi, wrj = 2.0 * p.wj;    // W'(r, h)/r of both sides
     const Vec3 gfi = wri * p.parts->Ci_r;               // C_i grad_i W(h_i)
     const Vec3 gfj = (-wrj) * p.parts->Cj_r;            // C_j grad_j W(h_j)
-    const double ii = inv_rho[i], ij = inv_rho[j];
+    const double ii = a[R::INV_RHO], ij = b[R::INV_RHO];
     const PairDensities dens = pair_densities(p.rhoi, p.rhoj, ii, ij);
-    const ChannelSide si{u[i], Vec3(flux[3 * i], flux[3 * i + 1], flux[3 * i + 2]), grad + 3 * i, vdiss[i], tau[i]};
-    const ChannelSide sj{u[j], Vec3(flux[3 * j], flux[3 * j + 1], flux[3 * j + 2]), grad + 3 * j, vdiss[j], tau[j]};
-    const Vec3 gui = rules.reconstruct ? Vec3(grad[3 * i], grad[3 * i + 1], grad[3 * i + 2]) : Vec3(Vec3::Zero());
+    const ChannelSide si{a[R::U], Vec3(a[R::F], a[R::F + 1], a[R::F + 2]), a + R::GRAD, a[R::VDISS], a[R::TAU]};
+    const ChannelSide sj{b[R::U], Vec3(b[R::F], b[R::F + 1], b[R::F + 2]), b + R::GRAD, b[R::VDISS], b[R::TAU]};
+    const Vec3 gui(a[R::GRAD], a[R::GRAD + 1], a[R::GRAD + 2]);
+    const DiffusionTensor Di = tensor(a), Dj = tensor(b);
     JumpCount none;
     const double q = channel_pair_rate<false>(
-        rules, dens, p.rij, p.gbar, si, sj, gui, [&]() { return gfi; },
-        [&]() { return eq11_geometry(diss_kernel, p.rij, wri, wrj, p.gbar, p.hbar, epsilon); },
-        [&]() { return tensor(i); }, [&]() { return tensor(j); }, 1.0, none);
+        rules, dens, p.rij, p.gbar, si, sj, gui, [&]() __attribute__((always_inline)) { return gfi; },
+        [&]() __attribute__((always_inline)) {
+          return eq11_geometry(diss_kernel, p.rij, wri, wrj, p.gbar, p.hbar, epsilon);
+        },
+        [&]() __attribute__((always_inline)) -> const DiffusionTensor & { return Di; },
+        [&]() __attribute__((always_inline)) -> const DiffusionTensor & { return Dj; }, 1.0, none);
     t.du_i += p.mj * q;
     t.du_j -= p.mi * q;
     // Eq. 8 of u~: G^{n+1}
-    const double du = u[j] - u[i];
+    const double du = b[R::U] - a[R::U];
     const double Vj = p.mj * (volume_j ? ij : ii), Vi = p.mi * (volume_j ? ii : ij);
     Vec3 Gi, Gj;
-    conduction_pair_both(tensor(i), tensor(j), p.rhoi, p.rhoj, Vj, Vi, du, gfi, gfj, tensor_rule, Gi, Gj);
+    conduction_pair_both(Di, Dj, p.rhoi, p.rhoj, Vj, Vi, du, gfi, gfj, tensor_rule, Gi, Gj);
     acc_i[0] += Gi(0), acc_i[1] += Gi(1), acc_i[2] += Gi(2);
     acc_j[0] += Gj(0), acc_j[1] += Gj(1), acc_j[2] += Gj(2);
   }
