@@ -71,6 +71,9 @@ ranks_and_restart hydro h 1e-10
 # hydro + a conduction channel on a subgroup, summing over the hydro's pairs (pairs auto = shared:
 # ghost sides reverse-communicated); the channel's flux restored on restart
 ranks_and_restart hydro_cond c 1e-10
+# the same with pairs fused (the channel a module of the hydro's pair loop): the predicted flux and
+# its step restored on restart
+ranks_and_restart hydro_fused f 1e-10
 # pair_style hypdiff/hydro mhd yes: B and psi evolved by the fluid's registry, restored on restart
 ranks_and_restart mhd m 1e-10
 # av_switch gasoline2: the per-particle alpha and the last shock indicator restored on restart

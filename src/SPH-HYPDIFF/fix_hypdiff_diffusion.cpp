@@ -176,6 +176,9 @@ FixHypDiffDiffusion::FixHypDiffDiffusion(LAMMPS *lmp, int narg, char **arg) : Fi
   if (sts_rkl2 && mode != Mode::PARABOLIC)
     error->all(FLERR, "fix hypdiff/diffusion sts rkl2 needs mode parabolic (super-time-stepping of the "
                "parabolic baseline; the hyperbolic scheme has its own step)");
+  // pairs fused: the step whose predicted flux d2_fpred_<field> holds survives a restart, so that
+  // a restarted run continues as the uninterrupted one
+  if (pair_store == PairStore::FUSED) restart_global = 1;
   if (pair_store == PairStore::FUSED && mode != Mode::HYPERBOLIC)
     error->all(FLERR, "fix hypdiff/diffusion pairs fused needs mode hyperbolic (the fused channel's u goes "
                "through the fluid's KDK; mode parabolic, with or without sts rkl2, runs its own update: use pairs "
@@ -1056,6 +1059,7 @@ void FixHypDiffDiffusion::fused_prepare(DiffusionChannel &m, const double *u_sta
   m.rec = fused_rec.data();
   m.rules = pair_rules();
   m.tensor_rule = pair_tensor;
+  m.isotropic_harmonic = align == Align::ISOTROPIC && pair_tensor == PairTensorRule::HARMONIC;
   m.volume_j = volume_j;
   m.diss_kernel = diss_kernel;
   m.epsilon = epsilon;
@@ -1327,6 +1331,21 @@ void FixHypDiffDiffusion::unpack_forward_comm(int n, int first, double *buf)
   } else {
     for (int i = first; i < last; ++i) kpar[i] = buf[m++], kperp[i] = buf[m++], tau[i] = buf[m++];
   }
+}
+
+void FixHypDiffDiffusion::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  const double list[1] = {static_cast<double>(fused_step)};
+  const int size = sizeof(list);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), 1, fp);
+}
+
+void FixHypDiffDiffusion::restart(char *buf)
+{
+  const auto *list = reinterpret_cast<const double *>(buf);
+  fused_step = static_cast<bigint>(list[0]);
 }
 
 double FixHypDiffDiffusion::memory_usage()

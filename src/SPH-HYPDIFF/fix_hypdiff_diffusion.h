@@ -51,6 +51,8 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics, public Hyp
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
+  void write_restart(FILE *) override;    // pairs fused: the step of the predicted flux
+  void restart(char *) override;
   // HypDiff::FusedChannel (pairs fused): the channel as a module of the hydro's pair loop
   double *fused_gradient_target() override;
   void fused_prepare(HypDiff::DiffusionChannel &module, const double *u_state, bool corrected) override;

@@ -318,6 +318,24 @@ HYPDIFF_PAIR_INLINE void conduction_pair_both(const DiffusionTensor &Di, const D
   Gj = (-Vi * du) * Kgj;
 }
 
+// conduction_pair_both for isotropic tensors (b = 0, D = kperp I: align isotropic), the HARMONIC
+// rule's K_ij = (rho_i K_j k_i + rho_j K_i k_j)/(K_i + K_j) I applied as one scalar per side (the
+// same tensor; the products formed in another order, so equal to round-off)
+HYPDIFF_PAIR_INLINE void conduction_pair_both_isotropic(double ki, double kj, double rhoi, double rhoj, double Vj,
+                                                        double Vi, double du, const Vec3 &gi, const Vec3 &gj,
+                                                        Vec3 &Gi, Vec3 &Gj)
+{
+  const double Ki = rhoi * ki, Kj = rhoj * kj, Ksum = Ki + Kj;
+  double k = Ksum > 0.0 ? (rhoi * Kj * ki + rhoj * Ki * kj) / Ksum : 0.0;
+  if (!std::isfinite(k)) {
+    double wi, wj;
+    harmonic_weights(Ki, Kj, wi, wj);
+    k = rhoi * wi * ki + rhoj * wj * kj;
+  }
+  Gi = (Vj * du * k) * gi;
+  Gj = (-Vi * du * k) * gj;
+}
+
 // What the channel's pair term is: keywords divergence, pair_density, recon, diss_select,
 // diss_aligned and the effective diss_alpha
 struct ChannelPairRules {

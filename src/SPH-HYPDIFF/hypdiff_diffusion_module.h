@@ -50,6 +50,7 @@ struct DiffusionChannel {
   ChannelPairRules rules;
   PairTensorRule tensor_rule = PairTensorRule::HARMONIC;
   bool volume_j = true, diss_kernel = true;
+  bool isotropic_harmonic = false;    // every D is kperp I (align isotropic) and the rule HARMONIC
   double epsilon = 0.01;
 
   static DiffusionTensor tensor(const double *a)
@@ -88,7 +89,10 @@ struct DiffusionChannel {
     const double du = b[R::U] - a[R::U];
     const double Vj = p.mj * (volume_j ? ij : ii), Vi = p.mi * (volume_j ? ii : ij);
     Vec3 Gi, Gj;
-    conduction_pair_both(Di, Dj, p.rhoi, p.rhoj, Vj, Vi, du, gfi, gfj, tensor_rule, Gi, Gj);
+    if (isotropic_harmonic)
+      conduction_pair_both_isotropic(Di.kperp, Dj.kperp, p.rhoi, p.rhoj, Vj, Vi, du, gfi, gfj, Gi, Gj);
+    else
+      conduction_pair_both(Di, Dj, p.rhoi, p.rhoj, Vj, Vi, du, gfi, gfj, tensor_rule, Gi, Gj);
     acc_i[0] += Gi(0), acc_i[1] += Gi(1), acc_i[2] += Gi(2);
     acc_j[0] += Gj(0), acc_j[1] += Gj(1), acc_j[2] += Gj(2);
   }
