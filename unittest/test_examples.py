@@ -234,10 +234,15 @@ def thermal_mode(lmp, ex):
     folder = os.path.join(ex, "thermal_mode")
     sys.path.insert(0, folder)
     from fit_mode import analyse
-    # measured: parabolic -0.0014, rkl2 (5 stages) -0.0084, hyperbolic speed sound 1 +0.0087
-    for method, tol in (("parabolic", 0.01), ("rkl2", 0.025), ("hyperbolic", 0.025)):
+    # measured: parabolic -0.0014, rkl2 (5 stages) -0.0084, hyperbolic speed sound 1 +0.0087, the same
+    # with pairs fused (the channel in the hydro's pair loop, issue 22) +0.0123
+    for method, tol, fextra in (("parabolic", 0.01, ""), ("rkl2", 0.025, ""), ("hyperbolic", 0.025, ""),
+                                ("hyperbolic", 0.025, "pairs fused")):
         out = tempfile.mkdtemp(prefix="hypdiff_tm_")
-        r = run(lmp, folder, "in.thermal_mode", Dhat=10, nlambda=64, method=method, efolds=0.3, out=out, tag="t")
+        extra = {"fextra": fextra} if fextra else {}
+        r = run(lmp, folder, "in.thermal_mode", Dhat=10, nlambda=64, method=method, efolds=0.3, out=out, tag="t", **extra)
+        if fextra:
+            method += " " + fextra
         fit, _ = analyse(os.path.join(out, "t.amp"))
         check(abs(fit["err_own"]) < tol, f"thermal mode D=10 {method}: entropy rate {fit['sigma_fit']:.5g} vs exact "
               f"{fit['sigma_own']:.5g} (error {fit['err_own']:+.4f}, |.| < {tol})")
