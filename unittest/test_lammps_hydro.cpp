@@ -844,3 +844,17 @@ TEST(FusedChannel, ContinuedRunIsTheSameRun)
   for (size_t i = 0; i < one.size(); ++i) diff = std::max(diff, std::fabs(one[i] - two[i]));
   EXPECT_LT(diff, 1e-13);
 }
+
+// unfix of a fused channel: the hydro's loop runs without it (no call into the deleted fix), and
+// the hydro alone is then the hydro without a channel
+TEST(FusedChannel, UnfixLeavesTheHydroAlone)
+{
+  Lmp l;
+  read_glass(l);
+  l.cmds({"neighbor 0.5 bin", "fix fl all hypdiff/fluid integrate yes",
+          "pair_style hypdiff/hydro density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6", "pair_coeff * *",
+          "variable u0 atom 1.0+0.5*sin(2*PI*x/10)", "set group all d_u v_u0", FUSED + " pairs fused",
+          "run 5 post no", "unfix d"});
+  EXPECT_NO_THROW(l.cmd("run 5 post no"));
+  EXPECT_GT(l.eval("time"), 0.0);
+}

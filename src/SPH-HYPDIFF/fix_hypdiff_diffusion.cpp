@@ -210,6 +210,9 @@ void FixHypDiffDiffusion::parse_param(Param &p, const char *arg, const char *key
 
 FixHypDiffDiffusion::~FixHypDiffDiffusion()
 {
+  // pairs fused: the hydro's loop must not call a deleted fix (force is gone at LAMMPS' exit)
+  if (fused() && force && force->pair)
+    if (auto *engine = HypDiffUtil::engine(lmp)) engine->detach_channel(this);
   if (owns_flux && id_flux && modify->get_fix_by_id(id_flux)) modify->delete_fix(id_flux);
   delete[] id_flux;
   if (owns_fpred && id_fpred && modify->get_fix_by_id(id_fpred)) modify->delete_fix(id_fpred);

@@ -110,6 +110,8 @@ class PairHypDiff : public Pair {
     why = "it has no pair loop with modules (pairs fused needs pair_style hypdiff/hydro)";
     return false;
   }
+  // the channel's fix is deleted (unfix): the loop runs without it until the next init
+  virtual void detach_channel(HypDiff::FusedChannel *) {}
 
   // Every pair of atom types must reach this style (the SPH sums need every neighbour): under
   // pair_style hybrid a type pair given to another sub-style, or to none, is skipped in this

@@ -181,6 +181,14 @@ bool PairHypDiffHydro::attach_channel(HypDiff::FusedChannel *c, std::string &why
   return true;
 }
 
+void PairHypDiffHydro::detach_channel(HypDiff::FusedChannel *c)
+{
+  if (channel != c) return;
+  channel = nullptr;
+  module = shear_viscosity.nu > 0.0 ? Module::SHEAR_VISCOSITY : Module::NONE;
+  select_loop();
+}
+
 // the engine's passes (h, rho, C_i, gradients) need every neighbour of i: the full list (id 0);
 // the force pass visits each pair once: a half list (id 1, newton on)
 void PairHypDiffHydro::add_neighbor_requests()

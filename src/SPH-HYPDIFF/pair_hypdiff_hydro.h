@@ -91,6 +91,7 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   HypDiff::DiffusionChannel diffusion_module;
   HypDiff::FusedChannel *channel = nullptr;
   bool attach_channel(HypDiff::FusedChannel *c, std::string &why) override;
+  void detach_channel(HypDiff::FusedChannel *c) override;
   enum class Module { NONE, SHEAR_VISCOSITY, DIFFUSION };
   Module module = Module::NONE;
   double dt_module_local = std::numeric_limits<double>::infinity();    // its step limit (this rank)
