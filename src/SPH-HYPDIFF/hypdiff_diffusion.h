@@ -27,7 +27,7 @@ namespace HypDiff {
 struct DiffusionTensor {
   Vec3 b = Vec3::Zero();
   double kpar = 0.0, kperp = 0.0;
-  Vec3 apply(const Vec3 &g) const { return kperp * g + ((kpar - kperp) * b.dot(g)) * b; }
+  HYPDIFF_PAIR_INLINE Vec3 apply(const Vec3 &g) const { return kperp * g + ((kpar - kperp) * b.dot(g)) * b; }
 };
 
 // What D is where the field vanishes (|B| <= bmin): b-hat is undefined there.
@@ -65,7 +65,7 @@ enum class PairTensorRule {
   OWN         // own:  rho_i D_i
 };
 // The largest eigenvalue of D: the diffusivity that sets the particle's wave speed and step.
-inline double tensor_magnitude(const DiffusionTensor &D) { return std::max(D.kpar, D.kperp); }
+HYPDIFF_PAIR_INLINE double tensor_magnitude(const DiffusionTensor &D) { return std::max(D.kpar, D.kperp); }
 
 // The pair's conductivity tensor applied to g, the term K_ij.g of the target flux G_i = sum_j V_j
 // (u_j - u_i) K_ij.g_ij (Eq. 8 with the density inside). With K = rho k (k = tensor_magnitude,
@@ -162,7 +162,7 @@ enum class SpeedRule {
              //     hypcond (physics.md Eq. 12, corrected reading; there sqrt(kappa/tau) = c_s): the
              //     numerical diffusivity alpha v h/2 never exceeds alpha kappa/2
 };
-inline double signal_speed(double kappa, double tau)
+HYPDIFF_PAIR_INLINE double signal_speed(double kappa, double tau)
 {
   if (!(kappa > 0.0)) return 0.0;
   if (!(tau > 0.0)) return std::numeric_limits<double>::infinity();
@@ -188,7 +188,7 @@ inline double dissipation_speed(double kappa, double tau, double cs, double beta
 // not have (the isotropic reading adds D_num ~ alpha v h / 2 in every direction, which erases the
 // MTI layer's vertical temperature gradient, examples/hydrostatic). tau <= 0 (parabolic): v_iso
 // wherever r.D.r > 0.
-inline double aligned_dissipation_speed(const DiffusionTensor &D, const Vec3 &rij, double r2,
+HYPDIFF_PAIR_INLINE double aligned_dissipation_speed(const DiffusionTensor &D, const Vec3 &rij, double r2,
                                         double tau, double v_iso)
 {
   const double br = D.b.dot(rij);
@@ -243,7 +243,7 @@ inline double flux_divergence_pair_conjugate(double mj, double rhoi, double rhoj
 
 // The geometric factor of Eq. 11, hbar r_ij.gbar / (r^2 + eps hbar^2) (< 0 for a positive
 // definite pair gradient); it depends only on the pair geometry, so static runs store it.
-inline double dissipation_geometry(const Vec3 &rij, const Vec3 &gbar, double hbar, double eps)
+HYPDIFF_PAIR_INLINE double dissipation_geometry(const Vec3 &rij, const Vec3 &gbar, double hbar, double eps)
 {
   return hbar * rij.dot(gbar) / (rij.squaredNorm() + eps * hbar * hbar);
 }

@@ -46,7 +46,7 @@ HYPDIFF_PAIR_INLINE double pair_limiter(double a, double b)
 }
 
 // Midpoint values u_i*, u_j* (Eq. 13) for a given phi_ij.
-inline void midpoint_values(double u_i, double u_j, double a, double b, double phi,
+HYPDIFF_PAIR_INLINE void midpoint_values(double u_i, double u_j, double a, double b, double phi,
                             double &ui_star, double &uj_star)
 {
   ui_star = u_i - 0.5 * phi * a;

@@ -550,6 +550,8 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
       psi_i = cleaning ? ci * psistate[i] : 0.0;    // psi = c_h psi/c_h, c_h = the fast speed
       Vi = vol[i];
     }
+    // the module's sums of i in registers over its pairs (acc_j may be any atom but i)
+    double acc_i[X::NACC > 0 ? X::NACC : 1] = {};
     const int npair = interacting_neighbours(i, half_list, pair_j);
     if (share) {
       sp.first[i] = static_cast<int>(sp.j.size());
@@ -603,7 +605,7 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
         // the module sees the visit's geometry and state, computed once above
         const PairVisit visit{rij, r, wi, wj, gbar, hbar, vij, mi, mj, rhoi, rho[j], i, j, X::PARTS ? &parts : nullptr};
         PairTerms t;
-        mod.pair(visit, t, acc + static_cast<size_t>(i) * X::NACC, acc + static_cast<size_t>(j) * X::NACC);
+        mod.pair(visit, t, acc_i, acc + static_cast<size_t>(j) * X::NACC);
         fpair += t.f_i;
         du_i += t.du_i;
         dudt_hydro[j] += t.du_j;
@@ -666,6 +668,8 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
                                           : pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
     }
     f[i][0] += fscale * force_i(0), f[i][1] += fscale * force_i(1), f[i][2] += fscale * force_i(2);
+    if constexpr (WITH_MODULE)
+      for (int a = 0; a < X::NACC; ++a) acc[static_cast<size_t>(i) * X::NACC + a] += acc_i[a];
     if constexpr (MHD) {
       // ... and +B^2/(2 rho^2) times the kernel-sum density's own rate
       if (energy_exact) du_i += 0.5 * Bi.squaredNorm() * inv_rho[i] * inv_rho[i] * rho_rate[i];
