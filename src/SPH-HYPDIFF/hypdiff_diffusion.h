@@ -14,6 +14,7 @@
 #include "hypdiff_eos.h"
 #include "hypdiff_geometry.h"
 #include "hypdiff_inline.h"
+#include "hypdiff_limiter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +27,7 @@ namespace HypDiff {
 struct DiffusionTensor {
   Vec3 b = Vec3::Zero();
   double kpar = 0.0, kperp = 0.0;
-  Vec3 apply(const Vec3 &g) const { return kperp * g + ((kpar - kperp) * b.dot(g)) * b; }
+  HYPDIFF_PAIR_INLINE Vec3 apply(const Vec3 &g) const { return kperp * g + ((kpar - kperp) * b.dot(g)) * b; }
 };
 
 // What D is where the field vanishes (|B| <= bmin): b-hat is undefined there.
@@ -64,7 +65,7 @@ enum class PairTensorRule {
   OWN         // own:  rho_i D_i
 };
 // The largest eigenvalue of D: the diffusivity that sets the particle's wave speed and step.
-inline double tensor_magnitude(const DiffusionTensor &D) { return std::max(D.kpar, D.kperp); }
+HYPDIFF_PAIR_INLINE double tensor_magnitude(const DiffusionTensor &D) { return std::max(D.kpar, D.kperp); }
 
 // The pair's conductivity tensor applied to g, the term K_ij.g of the target flux G_i = sum_j V_j
 // (u_j - u_i) K_ij.g_ij (Eq. 8 with the density inside). With K = rho k (k = tensor_magnitude,
@@ -161,7 +162,7 @@ enum class SpeedRule {
              //     hypcond (physics.md Eq. 12, corrected reading; there sqrt(kappa/tau) = c_s): the
              //     numerical diffusivity alpha v h/2 never exceeds alpha kappa/2
 };
-inline double signal_speed(double kappa, double tau)
+HYPDIFF_PAIR_INLINE double signal_speed(double kappa, double tau)
 {
   if (!(kappa > 0.0)) return 0.0;
   if (!(tau > 0.0)) return std::numeric_limits<double>::infinity();
@@ -187,7 +188,7 @@ inline double dissipation_speed(double kappa, double tau, double cs, double beta
 // not have (the isotropic reading adds D_num ~ alpha v h / 2 in every direction, which erases the
 // MTI layer's vertical temperature gradient, examples/hydrostatic). tau <= 0 (parabolic): v_iso
 // wherever r.D.r > 0.
-inline double aligned_dissipation_speed(const DiffusionTensor &D, const Vec3 &rij, double r2,
+HYPDIFF_PAIR_INLINE double aligned_dissipation_speed(const DiffusionTensor &D, const Vec3 &rij, double r2,
                                         double tau, double v_iso)
 {
   const double br = D.b.dot(rij);
@@ -242,7 +243,7 @@ inline double flux_divergence_pair_conjugate(double mj, double rhoi, double rhoj
 
 // The geometric factor of Eq. 11, hbar r_ij.gbar / (r^2 + eps hbar^2) (< 0 for a positive
 // definite pair gradient); it depends only on the pair geometry, so static runs store it.
-inline double dissipation_geometry(const Vec3 &rij, const Vec3 &gbar, double hbar, double eps)
+HYPDIFF_PAIR_INLINE double dissipation_geometry(const Vec3 &rij, const Vec3 &gbar, double hbar, double eps)
 {
   return hbar * rij.dot(gbar) / (rij.squaredNorm() + eps * hbar * hbar);
 }
@@ -292,6 +293,124 @@ HYPDIFF_PAIR_INLINE double dissipation_pair(double mj, const PairDensities &d, d
                                             double jump, double geometry)
 {
   return mj * d.inv_bar * alpha * vbar * jump * geometry;
+}
+
+// ---- one pair of the channel, the same expressions for every pair loop that runs it (fix
+// hypdiff/diffusion's own passes and its module of the hydro's pair loop, pairs fused) ----
+
+// Eq. 11 geometric factor from the plain kernel gradient average (diss_kernel, fix keyword
+// diss_gradient kernel) or from the pair gradient gbar; wri = W'(r, h_i)/r, wrj = W'(r, h_j)/r
+HYPDIFF_PAIR_INLINE double eq11_geometry(bool diss_kernel, const Vec3 &rij, double wri, double wrj, const Vec3 &gbar,
+                                         double hbar, double eps)
+{
+  return dissipation_geometry(rij, diss_kernel ? Vec3(0.5 * (wri * rij + wrj * rij)) : gbar, hbar, eps);
+}
+
+// Eq. 8, both sides of one pair: G_i += V_j (u_j - u_i) K_ij.g_i, G_j += -V_i (u_j - u_i) K_ji.g_j,
+// g_i = C_i grad_i W(h_i), g_j = C_j grad_j W(h_j); Vj, Vi the volumes of the volume rule
+HYPDIFF_PAIR_INLINE void conduction_pair_both(const DiffusionTensor &Di, const DiffusionTensor &Dj, double rhoi,
+                                              double rhoj, double Vj, double Vi, double du, const Vec3 &gi,
+                                              const Vec3 &gj, PairTensorRule rule, Vec3 &Gi, Vec3 &Gj)
+{
+  Vec3 Kgi, Kgj;
+  pair_conductivity_apply_both(Di, Dj, rhoi, rhoj, gi, gj, rule, Kgi, Kgj);
+  Gi = (Vj * du) * Kgi;
+  Gj = (-Vi * du) * Kgj;
+}
+
+// conduction_pair_both for isotropic tensors (b = 0, D = kperp I: align isotropic), the HARMONIC
+// rule's K_ij = (rho_i K_j k_i + rho_j K_i k_j)/(K_i + K_j) I applied as one scalar per side (the
+// same tensor; the products formed in another order, so equal to round-off)
+HYPDIFF_PAIR_INLINE void conduction_pair_both_isotropic(double ki, double kj, double rhoi, double rhoj, double Vj,
+                                                        double Vi, double du, const Vec3 &gi, const Vec3 &gj,
+                                                        Vec3 &Gi, Vec3 &Gj)
+{
+  const double Ki = rhoi * ki, Kj = rhoj * kj, Ksum = Ki + Kj;
+  double k = Ksum > 0.0 ? (rhoi * Kj * ki + rhoj * Ki * kj) / Ksum : 0.0;
+  if (!std::isfinite(k)) {
+    double wi, wj;
+    harmonic_weights(Ki, Kj, wi, wj);
+    k = rhoi * wi * ki + rhoj * wj * kj;
+  }
+  Gi = (Vj * du * k) * gi;
+  Gj = (-Vi * du * k) * gj;
+}
+
+// What the channel's pair term is: keywords divergence, pair_density, recon, diss_select,
+// diss_aligned and the effective diss_alpha
+struct ChannelPairRules {
+  bool divsum = true, harmonic = true, reconstruct = true, extrema = false, aligned = false;
+  double alpha = 0.0;    // effective alpha (0: no Eq. 11 dissipation)
+};
+// the reconstructed jumps that were counted (fix diagnostics: zeroed and capped fractions)
+struct JumpCount {
+  double active = 0.0, zeroed = 0.0, capped = 0.0;
+};
+// One side of the pair as the channel's pair term reads it (valid for ghosts)
+struct ChannelSide {
+  double u;           // the field
+  Vec3 F;             // the flux
+  const double *gu;   // the reconstruction gradient (3; read only with recon)
+  double vdiss, tau;  // Eq. 12 speed, relaxation time
+};
+
+// q: the pair's du_i/dt per unit partner mass, Eq. 6 + Eq. 11 (side i gets m_j q, side j -m_i q:
+// antisymmetric, sum m u conserved to round-off). gbar the Eq. 6 pair gradient; eq8_i() the Eq. 8
+// gradient of side i (called only for divergence conjugate); geometry() the Eq. 11 factor (called
+// only where the jump is not 0); Di(), Dj() the tensors (diss_aligned only). COUNT: the jump
+// statistics, 'sides' per counted pair.
+template <bool COUNT, class GF, class GEOM, class TI, class TJ>
+HYPDIFF_PAIR_INLINE double channel_pair_rate(const ChannelPairRules &c, const PairDensities &dens, const Vec3 &rij,
+                                             const Vec3 &gbar, const ChannelSide &si, const ChannelSide &sj,
+                                             const Vec3 &gui, GF &&eq8_i, GEOM &&geometry, TI &&Di, TJ &&Dj,
+                                             double sides, JumpCount &count)
+{
+  double q;
+  if (c.divsum) {
+    q = c.harmonic ? flux_divergence_pair_harmonic(1.0, dens, si.F, sj.F, gbar)
+                   : flux_divergence_pair(1.0, dens, si.F, sj.F, gbar);
+  } else {
+    const Vec3 gf = eq8_i();
+    const Vec3 gj(2.0 * gbar - gf);
+    q = c.harmonic ? flux_divergence_pair_conjugate_harmonic(1.0, dens, si.F, sj.F, gf, gj)
+                   : flux_divergence_pair_conjugate(1.0, dens, si.F, sj.F, gf, gj);
+  }
+  if (c.alpha > 0.0) {
+    const double delta = si.u - sj.u;
+    double jump = delta;
+    if (c.reconstruct && delta != 0.0) {
+      const double *gu = sj.gu;
+      const double ai = gui.dot(rij);
+      const double bj = gu[0] * rij(0) + gu[1] * rij(1) + gu[2] * rij(2);
+      double dstar;
+      if (c.extrema) {
+        // Owens's ChaNGa hypcond: the term acts only where the minmod slope of the pair is 0 (the
+        // slopes disagree: a local extremum or a discontinuity), there with the whole jump
+        dstar = ai * bj <= 0.0 ? delta : 0.0;
+      } else {
+        const double phi = pair_limiter(ai, bj);
+        double ui_star, uj_star;
+        midpoint_values(si.u, sj.u, ai, bj, phi, ui_star, uj_star);
+        dstar = ui_star - uj_star;
+      }
+      jump = clamp_jump(delta, dstar);
+      if constexpr (COUNT) {
+        count.active += sides;
+        count.zeroed += jump == 0.0 ? sides : 0.0;
+        count.capped += (jump != 0.0 && std::fabs(dstar) > std::fabs(delta)) ? sides : 0.0;
+      }
+    }
+    if (jump != 0.0) {
+      double vbar = 0.5 * (si.vdiss + sj.vdiss);
+      if (c.aligned) {
+        const double r2 = rij.squaredNorm();
+        vbar = 0.5 * (aligned_dissipation_speed(Di(), rij, r2, si.tau, si.vdiss) +
+                      aligned_dissipation_speed(Dj(), rij, r2, sj.tau, sj.vdiss));
+      }
+      q += dissipation_pair(1.0, dens, c.alpha, vbar, jump, geometry());
+    }
+  }
+  return q;
 }
 
 // Courant-like step limits (physics.md §3, prototype-findings §6, tools/stability):

@@ -32,7 +32,7 @@ PairHypDiffHydro::PairHypDiffHydro(LAMMPS *lmp) : PairHypDiff(lmp)
 {
   comm_forward = 19;    // the largest stage: M_v, Balsara f, M_B (mhd yes, recon yes)
   // du/dt (and dB/dt, the resistive rate with mhd yes) of ghosts, and the module's sums
-  comm_reverse = 5 + HypDiff::ShearViscosity::NACC;
+  comm_reverse = 5 + std::max(HypDiff::ShearViscosity::NACC, HypDiff::DiffusionChannel::NACC);
   // compute pair hypdiff/hydro: [1] thermal energy sum m u, [2] magnetic energy sum m B^2/(2 rho)
   nextra = 2;
   pvector = new double[nextra];
@@ -131,14 +131,10 @@ void PairHypDiffHydro::init_style()
   if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
   // the kernel-sum density's rate (mhd_energy exact) takes its geometry from the density pass
   density_dh_requested = mhd && mhd_energy_exact;
-  // the pair loop's instance for this scene, once
-  if (gradient == Gradient::LESPH) {
-    if (recon) pair_loop_fn = mhd ? select_module<true, true, true>() : select_module<true, true, false>();
-    else pair_loop_fn = mhd ? select_module<true, false, true>() : select_module<true, false, false>();
-  } else {
-    if (recon) pair_loop_fn = mhd ? select_module<false, true, true>() : select_module<false, true, false>();
-    else pair_loop_fn = mhd ? select_module<false, false, true>() : select_module<false, false, false>();
-  }
+  // the pair loop's instance for this scene, once (again when a channel attaches itself)
+  channel = nullptr;
+  module = shear_viscosity.nu > 0.0 ? Module::SHEAR_VISCOSITY : Module::NONE;
+  select_loop();
   field_B = field_psi = -1;
   field_alpha = field_shock = -1;
   if (av_switch == AVSwitch::GASOLINE2) {
@@ -156,6 +152,43 @@ void PairHypDiffHydro::init_style()
                  "defined after the pair style: re-issue the pair_style command)", fluid->id,
                  field_B < 0 ? "B" : "psi");
   }
+}
+
+void PairHypDiffHydro::select_loop()
+{
+  if (gradient == Gradient::LESPH) {
+    if (recon) pair_loop_fn = mhd ? select_module<true, true, true>() : select_module<true, true, false>();
+    else pair_loop_fn = mhd ? select_module<true, false, true>() : select_module<true, false, false>();
+  } else {
+    if (recon) pair_loop_fn = mhd ? select_module<false, true, true>() : select_module<false, true, false>();
+    else pair_loop_fn = mhd ? select_module<false, false, true>() : select_module<false, false, false>();
+  }
+}
+
+// fix hypdiff/diffusion pairs fused: its channel becomes the loop's module
+bool PairHypDiffHydro::attach_channel(HypDiff::FusedChannel *c, std::string &why)
+{
+  if (module == Module::SHEAR_VISCOSITY) {
+    why = fmt::format("pair_style {} has a module already (nu {}: one module per pair loop)", force->pair_style,
+                      shear_viscosity.nu);
+    return false;
+  }
+  if (channel && channel != c) {
+    why = "another fix hypdiff/diffusion runs in the hydro's pair loop already (one fused channel per loop)";
+    return false;
+  }
+  channel = c;
+  module = Module::DIFFUSION;
+  select_loop();
+  return true;
+}
+
+void PairHypDiffHydro::detach_channel(HypDiff::FusedChannel *c)
+{
+  if (channel != c) return;
+  channel = nullptr;
+  module = shear_viscosity.nu > 0.0 ? Module::SHEAR_VISCOSITY : Module::NONE;
+  select_loop();
 }
 
 // the engine's passes (h, rho, C_i, gradients) need every neighbour of i: the full list (id 0);
@@ -301,9 +334,10 @@ void PairHypDiffHydro::gradient_pass()
   const bool gasoline2 = av_switch == AVSwitch::GASOLINE2;
   const bool need_vgrad = av_switch != AVSwitch::NONE || recon || (mhd && clean);
   const bool moments = correction_requested && folds_correction();
-  if (!need_vgrad && !mhd && !moments) return;
+  double *ugrad = channel ? channel->fused_gradient_target() : nullptr;    // grad u~ of a fused channel
+  if (!need_vgrad && !mhd && !moments && !ugrad) return;
   const bool lesph = gradient == Gradient::LESPH;
-  GradientField fields[4];
+  GradientField fields[5];
   int nf = 0;
   if (need_vgrad) fields[nf++] = {vstate[0], 3, vgrad[0], 10};
   if (mhd) fields[nf++] = {bstate[0], 3, bgrad[0], 9};
@@ -316,6 +350,7 @@ void PairHypDiffHydro::gradient_pass()
     pgrad.resize(static_cast<size_t>(atom->nlocal) * 3);
     fields[nf++] = {pres.data(), 1, pgrad.data(), 3};
   }
+  if (ugrad) fields[nf++] = {ustate, 1, ugrad, 3};
   field_gradients(fields, nf, 0, lesph);
   if (moments) {
     // grad x = sum_j V_j (x_j - x_i) grad_i W_ij = -sum_j V_j w_ij r_ij r_ij^T = C_i^-1, the
@@ -457,6 +492,7 @@ template <bool LESPH, bool RECON, bool MHD> PairHypDiffHydro::PairLoop PairHypDi
 {
   switch (module) {
     case Module::SHEAR_VISCOSITY: return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, ShearViscosity>;
+    case Module::DIFFUSION: return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, DiffusionChannel>;
     case Module::NONE: break;
   }
   return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, NoModule>;
@@ -513,6 +549,8 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
       psi_i = cleaning ? ci * psistate[i] : 0.0;    // psi = c_h psi/c_h, c_h = the fast speed
       Vi = vol[i];
     }
+    // the module's sums of i in registers over its pairs (acc_j may be any atom but i)
+    double acc_i[X::NACC > 0 ? X::NACC : 1] = {};
     const int npair = interacting_neighbours(i, half_list, pair_j);
     if (share) {
       sp.first[i] = static_cast<int>(sp.j.size());
@@ -532,7 +570,7 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
       // the pair gradient; with MHD from its one-sided parts, which the cleaning needs apart
       PairGradientParts parts;
       Vec3 gbar;
-      if constexpr (MHD) {
+      if constexpr (MHD || X::PARTS) {
         parts = pair_gradient_parts<LESPH>(Ci, cmat[j], rij);
         gbar = parts.gbar(wi, wj);
       } else {
@@ -564,9 +602,9 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
       dudt_hydro[j] += p.du_j;
       if constexpr (WITH_MODULE) {
         // the module sees the visit's geometry and state, computed once above
-        const PairVisit visit{rij, r, wi, wj, gbar, hbar, vij, mi, mj, rhoi, rho[j]};
+        const PairVisit visit{rij, r, wi, wj, gbar, hbar, vij, mi, mj, rhoi, rho[j], i, j, X::PARTS ? &parts : nullptr};
         PairTerms t;
-        mod.pair(visit, t, acc + static_cast<size_t>(i) * X::NACC, acc + static_cast<size_t>(j) * X::NACC);
+        mod.pair(visit, t, acc_i, acc + static_cast<size_t>(j) * X::NACC);
         fpair += t.f_i;
         du_i += t.du_i;
         dudt_hydro[j] += t.du_j;
@@ -629,6 +667,8 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
                                           : pair_courant_dt(courant, hbar, ci, cj, mu, av_alpha, av_beta));
     }
     f[i][0] += fscale * force_i(0), f[i][1] += fscale * force_i(1), f[i][2] += fscale * force_i(2);
+    if constexpr (WITH_MODULE)
+      for (int a = 0; a < X::NACC; ++a) acc[static_cast<size_t>(i) * X::NACC + a] += acc_i[a];
     if constexpr (MHD) {
       // ... and +B^2/(2 rho^2) times the kernel-sum density's own rate
       if (energy_exact) du_i += 0.5 * Bi.squaredNorm() * inv_rho[i] * inv_rho[i] * rho_rate[i];
@@ -1125,9 +1165,12 @@ void PairHypDiffHydro::force_pass(int, int)
   }
   gradient_pass();
 
+  // a fused channel's per-atom inputs (its ghosts in one forward comm of the fix)
+  if (channel) channel->fused_prepare(diffusion_module, ustate, gradient == Gradient::LESPH);
   if (module_nacc() > 0) module_acc.assign(static_cast<size_t>(nall) * module_nacc(), 0.0);
   (this->*pair_loop_fn)();
   comm->reverse_comm(this);
+  if (channel) channel->fused_finish(module_acc.data());
   dt_module_local = std::numeric_limits<double>::infinity();
   if (module == Module::SHEAR_VISCOSITY) module_step_limit<ShearViscosity>(fluid->h());
   if (mhd && resist_alpha > 0.0) {
