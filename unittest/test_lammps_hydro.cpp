@@ -35,6 +35,22 @@ void hydro_scene(Lmp &l, const std::string &pair_args, const std::string &uinit,
           "run 0 post no"});
 }
 
+// the forces, v_x of every atom and the step after 5 steps of the LESPH + recon hydro scene with
+// more pair keywords (comparisons to the bit)
+std::vector<double> state_after_five_steps(const std::string &args)
+{
+  Lmp l;
+  hydro_scene(l, "gradient lesph recon yes " + args, "1.0+0.5*sin(2*PI*x/10)");
+  l.cmd("run 5 post no");
+  std::vector<double> out;
+  for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+    for (int d = 0; d < 3; ++d) out.push_back(l.lmp->atom->f[i][d]);
+    out.push_back(l.lmp->atom->v[i][0]);
+  }
+  out.push_back(l.eval("dt"));
+  return out;
+}
+
 }    // namespace
 
 // A GDSPH hydro whose channel reconstructs with the linear-exact gradient (recon_gradient lesph)
@@ -113,15 +129,7 @@ INSTANTIATE_TEST_SUITE_P(Hydro, HydroConservation,
 // default; balsara yes|no is refused with the rename (issue 23 §4)
 TEST(Hydro, AvSwitchNoneDiffersFromTheDefault)
 {
-  auto forces = [](const std::string &args) {
-    Lmp l;
-    hydro_scene(l, "gradient lesph recon yes " + args, "1.0+0.5*sin(2*PI*x/10)");
-    l.cmd("run 5 post no");
-    std::vector<double> out;
-    for (int i = 0; i < l.lmp->atom->nlocal; ++i)
-      for (int d = 0; d < 3; ++d) out.push_back(l.lmp->atom->f[i][d]);
-    return out;
-  };
+  const auto forces = state_after_five_steps;
   EXPECT_EQ(forces("av_switch balsara"), forces(""));
   EXPECT_NE(forces("av_switch none"), forces(""));
 }
@@ -483,18 +491,7 @@ TEST(Hydro, CutoffGrowthRefusedWithForeignListsThenClearError)
 // pair style without the keyword; nu > 0 changes them
 TEST(ShearViscosity, NuZeroIsTheHydroWithoutTheModule)
 {
-  auto forces = [](const std::string &args) {
-    Lmp l;
-    hydro_scene(l, "gradient lesph recon yes " + args, "1.0+0.5*sin(2*PI*x/10)");
-    l.cmd("run 5 post no");
-    std::vector<double> out;
-    for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
-      for (int d = 0; d < 3; ++d) out.push_back(l.lmp->atom->f[i][d]);
-      out.push_back(l.lmp->atom->v[i][0]);
-    }
-    out.push_back(l.eval("dt"));
-    return out;
-  };
+  const auto forces = state_after_five_steps;
   EXPECT_EQ(forces("nu 0"), forces(""));
   EXPECT_NE(forces("nu 0.1"), forces(""));
 }
