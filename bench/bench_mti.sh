@@ -11,22 +11,15 @@
 # Environment: BASE_LMP (optional), REPEAT (3), NX (16), VARS (more in.mti variables, e.g.
 # "-var fextra 'pairs compact'"). Writes bench/results/mti.md and the logs to bench/results/logs_mti/.
 set -euo pipefail
-BENCH="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-ROOT="$(cd "$BENCH/.." && pwd)"
-LMP="${1:-$ROOT/build/lmp}"
+NAME=bench_mti
+# LMP, LOGS (emptied), WORK, usps, stats, scrub_logs; its NSTEPS ($2) is this script's TEND
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/bench_common.sh"
 TEND="${2:-0.05}"
 REPEAT="${REPEAT:-3}"
 NX="${NX:-16}"
 VARS="${VARS:-}"
 BASE_LMP="${BASE_LMP:-}"
-[ -x "$LMP" ] || { echo "bench_mti: LAMMPS binary '$LMP' not found" >&2; exit 1; }
-LMP="$(cd "$(dirname "$LMP")" && pwd)/$(basename "$LMP")"
 [ -z "$BASE_LMP" ] || BASE_LMP="$(cd "$(dirname "$BASE_LMP")" && pwd)/$(basename "$BASE_LMP")"
-LOGS="$BENCH/results/logs_mti"
-mkdir -p "$LOGS"
-rm -f "$LOGS"/*.log
-WORK="$(mktemp -d "$BENCH/.work.XXXXXX")"
-trap 'rm -rf "$WORK"' EXIT
 MTI="$ROOT/examples/mti"
 glass="../hydrostatic/glass_16x9x16.data"
 [ "$NX" = 8 ] && glass="../hydrostatic/glass_8x9x8.data"
@@ -34,8 +27,8 @@ one() {    # name binary
   echo "  $1 ..." >&2
   # shellcheck disable=SC2086
   (cd "$MTI" && eval "\"$2\" -in in.mti -var nx $NX -var glass $glass -var seed eigen -var eps 1e-3 \
-     -var tend $TEND -var out $WORK/out -var tag $1 $VARS -log $LOGS/$1.log -screen none") ||
-    { echo "bench_mti: $1 failed, see $LOGS/$1.log" >&2; exit 1; }
+     -var tend $TEND -var out $WORK/out -var tag $1 $VARS -log $LOGS/${1}_np1.log -screen none") ||
+    { echo "bench_mti: $1 failed, see $LOGS/${1}_np1.log" >&2; exit 1; }
 }
 LOAD_BEFORE="$(cut -d' ' -f1-3 /proc/loadavg)"
 for r in $(seq 1 "$REPEAT"); do
@@ -43,11 +36,6 @@ for r in $(seq 1 "$REPEAT"); do
   [ -z "$BASE_LMP" ] || one "base_r$r" "$BASE_LMP"
 done
 LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg)"
-usps() { awk '/^Loop time of/ {t=$4; s=$9; n=$12} END {printf "%.4g", t/(s*n)*1e6}' "$1"; }
-stats() {    # prefix -> "min median"
-  for r in $(seq 1 "$REPEAT"); do usps "$LOGS/${1}_r${r}.log"; echo; done |
-    sort -g | awk '{a[NR]=$1} END {m=(NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2; printf "%s %s", a[1], m}'
-}
 # candidates: the engine's full list (Ave neighs/atom of the log) against the kernel neighbours
 cand() { awk '/^Ave neighs\/atom/ {a=$4} END {printf "%.1f", a}' "$1"; }
 OUT="$BENCH/results/mti.md"
@@ -63,14 +51,14 @@ OUT="$BENCH/results/mti.md"
   echo
   echo "| binary | min | median | ratio (median) | candidates / particle | candidates / kernel neighbours |"
   echo "|---|---|---|---|---|---|"
-  read -r mn md <<< "$(stats now)"
-  c="$(cand "$LOGS/now_r1.log")"
+  read -r mn md <<< "$(stats now 1)"
+  c="$(cand "$LOGS/now_r1_np1.log")"
   echo "| this | $mn | $md | 1 | $c | $(awk -v c="$c" 'BEGIN {printf "%.2f", c/128}') |"
   if [ -n "$BASE_LMP" ]; then
-    read -r bmn bmd <<< "$(stats base)"
-    c="$(cand "$LOGS/base_r1.log")"
+    read -r bmn bmd <<< "$(stats base 1)"
+    c="$(cand "$LOGS/base_r1_np1.log")"
     echo "| base | $bmn | $bmd | $(awk -v a="$bmd" -v b="$md" 'BEGIN {printf "%.3f", a/b}') | $c | $(awk -v c="$c" 'BEGIN {printf "%.2f", c/128}') |"
   fi
 } > "$OUT"
-sed -i "s|$ROOT|<repo>|g" "$LOGS"/*.log
+scrub_logs
 cat "$OUT"

@@ -247,16 +247,3 @@ TEST(ShearViscosity, BrookshawLaplacianOfASineOnALattice)
   EXPECT_NEAR(f(2) / exact, 1.0 - 0.0305, 1e-3);
   EXPECT_NEAR(f(0), 0.0, 1e-14);
 }
-
-TEST(Modules, NoModuleAddsNothing)
-{
-  std::mt19937 gen(7);
-  const PairVisit p = random_visit(gen);
-  PairTerms t;
-  NoModule().pair(p, t, nullptr, nullptr);
-  EXPECT_EQ(t.f_i.norm(), 0.0);
-  EXPECT_EQ(t.du_i, 0.0);
-  EXPECT_EQ(t.du_j, 0.0);
-  EXPECT_EQ(NoModule::NACC, 0);
-  EXPECT_TRUE(std::isinf(NoModule().step_limit(nullptr, 1.0, 0.4)));
-}

@@ -589,6 +589,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "av_switch gasoline2: define fix hypdiff/fluid before the pair style"},
         BadHydro{"nu", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass nu -0.5"},
                  "nu must be >= 0, got -0.5"},
+        BadHydro{"nu_overflow",
+                 {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass nu 1e308",
+                  "pair_coeff * *", "set group all d_u 1", "variable vz atom 0.1*sin(2*PI*x/10)",
+                  "velocity all set 0 0 v_vz", "run 1"},
+                 "has a non-finite physical viscosity rate sum_j c_ij = inf (nu = 1e+308 is too large"},
         // fix hypdiff/diffusion pairs fused: a hyperbolic channel of u in a moving gas of the hydro only
         BadHydro{"fused_static",
                  {"fix f all hypdiff/fluid static yes", "pair_style hypdiff neighbors 64", "pair_coeff * *",
