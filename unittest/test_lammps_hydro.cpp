@@ -2,6 +2,7 @@
 // LAMMPS instance: momentum conservation to round-off, energy conservation with the adaptive
 // step, a uniform state stays at rest, frozen particles, bad inputs.
 #include "atom.h"
+#include "domain.h"
 #include "fix.h"
 #include "group.h"
 #include "force.h"
@@ -9,6 +10,9 @@
 #include "pair_hypdiff_hydro.h"
 #include "lmp_fixture.h"
 #include "modify.h"
+#include "hypdiff_eos.h"
+#include "hypdiff_hydro.h"
+#include "hypdiff_kernel.h"
 
 #include <gtest/gtest.h>
 
@@ -124,6 +128,69 @@ INSTANTIATE_TEST_SUITE_P(Hydro, HydroConservation,
                                            HydroCase{"lesph_recon_nu", "gradient lesph recon yes nu 0.2"},
                                            HydroCase{"gdsph_nu", "gradient sph nu 0.2"}),
                          [](const auto &info) { return std::string(info.param.name); });
+
+// The force pass visits every pair with 0 < r_ij < max(H_i, H_j) exactly once (issue 22: from the
+// own-support lists, no half list): the GDSPH pressure forces of a gas at rest on random
+// positions (h varies by tens of per cent: many pairs are inside one support only) equal a
+// brute-force sum over all pairs of the box (minimum image) with the same pair function, to
+// round-off; in an orthogonal and in a triclinic box (the half list's side rule of each). A
+// pair missed or counted twice changes a force by a whole pair term (momentum stays conserved
+// either way, so the conservation tests cannot see it).
+TEST(Hydro, ForcePassVisitsEveryPairOnce)
+{
+  for (const bool tri : {false, true}) {
+    Lmp l;
+    l.cmds({"units lj", "atom_style atomic", "atom_modify map array", "boundary p p p",
+            tri ? "region box prism 0 8 0 8 0 8 1.5 -1.0 0.7" : "region box block 0 8 0 8 0 8",
+            "create_box 1 box", "create_atoms 1 random 512 4781 box overlap 0.3", "mass 1 1.0",
+            "neighbor 0.5 bin", "fix fl all hypdiff/fluid integrate yes",
+            "pair_style hypdiff/hydro gradient sph recon no av_switch none density mass kernel wendland/c4 "
+            "neighbors 32 cutoff auto 2.5",
+            "pair_coeff * *", "variable u0 atom 1.0+0.5*sin(2*PI*x/8)", "set group all d_u v_u0",
+            "run 0 post no"});
+    auto *atom = l.lmp->atom;
+    const int n = atom->nlocal;
+    ASSERT_EQ(n, 512);
+    int flag, col;
+    const double *h = atom->dvector[atom->find_custom("h", flag, col)];
+    const double *rho = atom->dvector[atom->find_custom("rho", flag, col)];
+    const double *u = atom->dvector[atom->find_custom("u", flag, col)];
+    const double gamma = 5.0 / 3.0;
+    const HypDiff::Kernel k = HypDiff::Kernel::from_name("wendland/c4");
+    std::vector<HypDiff::Vec3> f(n, HypDiff::Vec3::Zero());
+    int pairs = 0, one_sided = 0;
+    double hmin = 1e300, hmax = 0.0;
+    for (int i = 0; i < n; ++i) {
+      hmin = std::min(hmin, h[i]), hmax = std::max(hmax, h[i]);
+      for (int j = i + 1; j < n; ++j) {
+        double d[3] = {atom->x[i][0] - atom->x[j][0], atom->x[i][1] - atom->x[j][1], atom->x[i][2] - atom->x[j][2]};
+        l.lmp->domain->minimum_image_big(d[0], d[1], d[2]);
+        const HypDiff::Vec3 rij(d[0], d[1], d[2]);
+        const double r = rij.norm(), Hpair = 2.0 * std::max(h[i], h[j]);
+        if (!(r < Hpair)) continue;
+        ++pairs;
+        one_sided += (r < 2.0 * h[i]) != (r < 2.0 * h[j]);
+        const double wi = 0.5 * k.dw_dr(r, h[i]) / r, wj = 0.5 * k.dw_dr(r, h[j]) / r;
+        const HypDiff::HydroPairBoth p = HypDiff::hydro_pair_both(
+            1.0, 1.0, rho[i], rho[j], HypDiff::ideal_gas_pressure(rho[i], u[i], gamma),
+            HypDiff::ideal_gas_pressure(rho[j], u[j], gamma), HypDiff::Vec3::Zero(), (wi + wj) * rij, 0.0);
+        f[i] += p.f_i;
+        f[j] -= p.f_i;
+      }
+    }
+    double worst = 0.0, fmax = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const HypDiff::Vec3 fl(atom->f[i][0], atom->f[i][1], atom->f[i][2]);
+      worst = std::max(worst, (fl - f[i]).norm());
+      fmax = std::max(fmax, f[i].norm());
+    }
+    std::printf("[ MEASURE  ] %s box: %d pairs, %d inside one support only (h %.3f..%.3f); max |f - f_brute| "
+                "%.2e of max |f| %.3e\n", tri ? "triclinic" : "orthogonal", pairs, one_sided, hmin, hmax, worst, fmax);
+    EXPECT_GT(one_sided, pairs / 10);    // the case the side rule decides is common here
+    EXPECT_GT(fmax, 0.0);
+    EXPECT_LT(worst, 1e-12 * fmax) << (tri ? "triclinic" : "orthogonal");
+  }
+}
 
 // av_switch none is the older balsara no (the same pair terms, to the bit); av_switch balsara the
 // default; balsara yes|no is refused with the rename (issue 23 §4)

@@ -175,6 +175,8 @@ void Kernel::finalise()
   for (const auto &t : terms_)
     norm_.push_back(t.coefficient *
                     (t.basis == KernelBasis::POLYNOMIAL ? polynomial_norm_3d(t.poly) : basis_norm_3d(t.basis)));
+  single_ = terms_.size() == 1 && terms_[0].basis != KernelBasis::POLYNOMIAL;
+  if (single_) basis0_ = terms_[0].basis, norm0_ = norm_[0];
 }
 
 void Kernel::validate(const std::string &source) const

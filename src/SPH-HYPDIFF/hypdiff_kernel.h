@@ -150,6 +150,9 @@ class Kernel {
   // sit in every neighbour loop.
   double shape(double q) const
   {
+    // one standard basis (every named kernel): no loop, no polynomial test; 0.0 + x keeps the
+    // loop's arithmetic to the bit (its sign of zero too)
+    if (single_) return 0.0 + norm0_ * basis_shape(basis0_, q);
     double s = 0.0;
     for (std::size_t k = 0; k < terms_.size(); ++k) {
       double f = basis_shape(terms_[k].basis, q);
@@ -163,6 +166,7 @@ class Kernel {
   }
   double shape_derivative(double q) const
   {
+    if (single_) return 0.0 + norm0_ * basis_shape_derivative(basis0_, q);
     double s = 0.0;
     for (std::size_t k = 0; k < terms_.size(); ++k) {
       double df = basis_shape_derivative(terms_[k].basis, q);
@@ -177,6 +181,12 @@ class Kernel {
 
   void shape_and_derivative(double q, double &s, double &ds) const
   {
+    if (single_) {
+      double f, df;
+      basis_shape_and_derivative(basis0_, q, f, df);
+      s = 0.0 + norm0_ * f, ds = 0.0 + norm0_ * df;
+      return;
+    }
     s = ds = 0.0;
     for (std::size_t k = 0; k < terms_.size(); ++k) {
       double f, df;
@@ -193,9 +203,10 @@ class Kernel {
     const double iH = 0.5 / h;
     return shape(r * iH) * iH * iH * iH;
   }
-  double dw_dr(double r, double h) const
+  double dw_dr(double r, double h) const { return dw_dr_ih(r, 0.5 / h); }
+  // the same from iH = 0.5/h = 1/H, formed once per particle by a loop over its pairs
+  double dw_dr_ih(double r, double iH) const
   {
-    const double iH = 0.5 / h;
     return shape_derivative(r * iH) * (iH * iH) * (iH * iH);
   }
   // dW/dh at fixed r (used by the Newton iteration for h and by tests).
@@ -214,6 +225,9 @@ class Kernel {
   std::string name_;
   std::vector<Term> terms_;
   std::vector<double> norm_;    // coefficient x normalisation of each term
+  bool single_ = false;         // one term of a standard basis: shape() without the loop
+  KernelBasis basis0_ = KernelBasis::WENDLAND_C4;
+  double norm0_ = 0.0;
   double self_a_ = 0.0, self_b_ = 0.0;
   void finalise();
   void validate(const std::string &source) const;

@@ -57,7 +57,6 @@ PairHypDiff::~PairHypDiff()
   memory->destroy(hiter);
   memory->destroy(fallback);
   memory->destroy(support_num);
-  delete support_jpage;
   delete support_wpage;
   if (allocated) {
     memory->destroy(setflag);
@@ -394,9 +393,8 @@ void PairHypDiff::compute(int eflag, int vflag)
 
 void PairHypDiff::release_support_list()
 {
-  delete support_jpage;
   delete support_wpage;
-  support_jpage = nullptr, support_wpage = nullptr;
+  support_wpage = nullptr;
   support_maxchunk = 0;
   support_valid = false;
 }
@@ -417,18 +415,15 @@ void PairHypDiff::density_pass()
   tagint bad_cut = 0, bad_conv = 0, bad_rho = 0;
   tagint same_a = 0, same_b = 0;    // two atoms at one position (the kernel gradients are 0/0)
   // the pages hold chunks of up to 'neigh_modify one' (the bound of a list's jnum) each
-  if (!support_jpage || support_maxchunk != neighbor->oneatom) {
-    delete support_jpage;
+  if (!support_wpage || support_maxchunk != neighbor->oneatom) {
     delete support_wpage;
     support_maxchunk = neighbor->oneatom;
-    support_jpage = new MyPage<int>();
     support_wpage = new MyPage<double>();
     const int pagesize = std::max(neighbor->pgsize, 10 * support_maxchunk);
-    if (support_jpage->init(support_maxchunk, pagesize) || support_wpage->init(support_maxchunk, pagesize))
+    if (support_wpage->init(support_maxchunk, pagesize))
       error->one(FLERR, "pair_style hypdiff: cannot allocate the support list's pages (neigh_modify one {} "
                  "page {})", support_maxchunk, pagesize);
   }
-  support_jpage->reset();
   support_wpage->reset();
   support_valid = true;
   if (density_dh_requested) density_dh.resize(3 * static_cast<size_t>(atom->nlocal));
@@ -436,11 +431,12 @@ void PairHypDiff::density_pass()
 
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
+    int *jlist = list->firstneigh[i];
     const int jnum = list->numneigh[i];
     rbuf.resize(jnum + 1);
     mbuf.resize(jnum + 1);
     jbuf.resize(jnum + 1);
+    kbuf.resize(jnum + 1);
     int n = 0, nzero = 0;
     // branch-free compaction (whether a candidate is inside is unpredictable: a branch there
     // mispredicts for a good part of the list), then the square roots in one loop
@@ -453,6 +449,7 @@ void PairHypDiff::density_pass()
         const double rsq = dx * dx + dy * dy + dz * dz;
         rbuf[n] = rsq;
         jbuf[n] = j;
+        kbuf[n] = jj;
         n += rsq < rsq_max;
         nzero += rsq == 0.0;
       }
@@ -505,21 +502,36 @@ void PairHypDiff::density_pass()
     h[i] = hr.h;
     nngb[i] = hr.nngb;
     hiter[i] = hr.bisected ? -hr.iterations : hr.iterations;
-    // keep the particles inside the support: every later pass over i's own support uses them
+    // keep the particles inside the support: every later pass over i's own support uses them.
+    // They go to the front of i's own entries of the full list, in the list's order, the others
+    // after them in theirs (a stable partition): the support is the list's first support_num[i]
+    // entries, with no copy of its own (one int per kernel neighbour less)
     const double H = 2.0 * hr.h;
-    int *sj = support_jpage->vget();    // room for maxchunk >= jnum >= n
-    double *sw = support_wpage->vget();
-    if (!sj || !sw) error->one(FLERR, "pair_style hypdiff: out of memory for the support list");
+    double *sw = support_wpage->vget();    // room for maxchunk >= jnum >= n
+    if (!sw) error->one(FLERR, "pair_style hypdiff: out of memory for the support list");
     int inside = 0;
     for (int k = 0; k < n; ++k) {    // branch-free compaction, as in gather()
       const double r = rbuf[k];
       const double m = mbuf[k];
-      sj[inside] = jbuf[k];
+      kbuf[inside] = kbuf[k];
       rbuf[inside] = r;
       mbuf[inside] = m;
       inside += r < H;
     }
-    for (int k = 0; k < inside; ++k) sw[k] = kernel.dw_dr(rbuf[k], h[i]) / rbuf[k];
+    {
+      lbuf.assign(jlist, jlist + jnum);    // the entries as the list has them (special bits too)
+      taken.assign(jnum, 0);
+      for (int k = 0; k < inside; ++k) {
+        jlist[k] = lbuf[kbuf[k]];
+        taken[kbuf[k]] = 1;
+      }
+      int m = inside;
+      for (int jj = 0; jj < jnum; ++jj)
+        if (!taken[jj]) jlist[m++] = lbuf[jj];
+    }
+    const int *sj = jlist;
+    const double iH = 0.5 / h[i];
+    for (int k = 0; k < inside; ++k) sw[k] = kernel.dw_dr_ih(rbuf[k], iH) / rbuf[k];
     if (density_dh_requested) {
       // the sums of kernel_density_rate's geometry (the same expressions, in the same order)
       const double hi = h[i], mi = mass_of(i);
@@ -535,9 +547,8 @@ void PairHypDiff::density_pass()
       double *d = density_dh.data() + 3 * static_cast<size_t>(i);
       d[0] = n_sum, d[1] = n_dh, d[2] = rho_dh;
     }
-    support_jpage->vgot(inside);
     support_wpage->vgot(inside);
-    support_jp[i] = sj, support_wp[i] = sw;
+    support_jp[i] = sj, support_wp[i] = sw;    // sj: the list's entries (mask with NEIGHMASK)
     support_num[i] = inside;
     ncount[i] = inside;
     rho[i] = density_number
@@ -638,17 +649,50 @@ int PairHypDiff::interacting_neighbours(int i, const NeighList *l, std::vector<i
   return n;
 }
 
+int PairHypDiff::interacting_pairs(int i, std::vector<int> &out) const
+{
+  double **x = atom->x;
+  const double *h = fluid->h();
+  const int nlocal = atom->nlocal;
+  const int *sj = support_jp[i];
+  const int num = support_num[i];
+  const bool tri = domain->triclinic != 0;
+  const double delta = 0.01 * force->angstrom;    // NPairHalffull's tolerance (triclinic)
+  const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+  out.resize(num + 1);
+  int n = 0;
+  for (int k = 0; k < num; ++k) {
+    const int j = sj[k] & NEIGHMASK;
+    const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+    // i in j's support too: the density pass's test of j (r < 2 h_j, the same r to the bit)
+    const bool both = std::sqrt(dx * dx + dy * dy + dz * dz) < 2.0 * h[j];
+    bool mine;    // the half list's side of a pair in both supports
+    if (j < nlocal) mine = j > i;
+    else if (!tri)
+      mine = x[j][2] > zi || (x[j][2] == zi && (x[j][1] > yi || (x[j][1] == yi && x[j][0] >= xi)));
+    else if (std::fabs(x[j][2] - zi) > delta) mine = x[j][2] >= zi;
+    else if (std::fabs(x[j][1] - yi) > delta) mine = x[j][1] >= yi;
+    else mine = x[j][0] >= xi;
+    out[n] = j;
+    n += !both || mine;
+  }
+  return n;
+}
+
 // The gradient pass for NC components packed per atom (compile-time NC: the inner loops unroll;
-// NC = 0: any count nc, known at run time); V = m/rho per atom (local + ghost). Writes the nc x 3
-// tensors, row-major, to grad.
+// NC = 0: any count nc, known at run time); V = m/rho per atom (local + ghost). Writes each
+// atom's nc x 3 tensors, row-major, straight to the fields' own arrays (no staging copy of them
+// all: 3 nc doubles per atom less memory).
 template <int NC>
 static void gradients_packed(const PairHypDiff &p, const double *values, const double *V,
-                             const int *mask, int groupbit, bool corrected, double *grad, int nc_runtime = NC)
+                             const int *mask, int groupbit, bool corrected,
+                             const PairHypDiff::GradientField *fields, int nfields, int nc_runtime = NC)
 {
   const int nc = NC > 0 ? NC : nc_runtime;
   const NeighList *list = p.neighbor_list();
   // the sums: a local array of the compile-time size (kept in registers), else a buffer
   std::vector<double> acc_dyn(NC > 0 ? 0 : 3 * static_cast<size_t>(nc));
+  std::vector<double> out_dyn(NC > 0 ? 0 : 3 * static_cast<size_t>(nc));
   for (int ii = 0; ii < list->inum; ++ii) {
     const int i = list->ilist[ii];
     if (groupbit && !(mask[i] & groupbit)) continue;
@@ -669,7 +713,8 @@ static void gradients_packed(const PairHypDiff &p, const double *values, const d
       }
     });
     // each row is the gradient of one component: the correction acts on the derivative index
-    double *out = grad + static_cast<bigint>(i) * 3 * nc;
+    double out_fixed[3 * (NC > 0 ? NC : 1)];
+    double *out = NC > 0 ? out_fixed : out_dyn.data();
     const double *C = p.cmat[i];
     for (int a = 0; a < nc; ++a) {
       const double gx = acc[3 * a], gy = acc[3 * a + 1], gz = acc[3 * a + 2];
@@ -680,6 +725,12 @@ static void gradients_packed(const PairHypDiff &p, const double *values, const d
       } else {
         out[3 * a] = gx, out[3 * a + 1] = gy, out[3 * a + 2] = gz;
       }
+    }
+    // unpacked to each field's own layout
+    const double *src = out;
+    for (int c = 0; c < nfields; ++c) {
+      double *dst = fields[c].grad + static_cast<bigint>(i) * fields[c].grad_stride;
+      for (int a = 0; a < 3 * fields[c].ncomp; ++a) dst[a] = *src++;
     }
   }
 }
@@ -697,7 +748,6 @@ void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int 
   // the fields packed per atom (local + ghost) and the volumes, so that the neighbour loop runs
   // over one contiguous record of a compile-time size
   const int nall = atom->nlocal + atom->nghost;
-  const int nlocal = atom->nlocal;
   const double *rho = fluid->rho();
   grad_volume.resize(nall);
   for (int i = 0; i < nall; ++i) grad_volume[i] = mass_of(i) / rho[i];
@@ -710,29 +760,19 @@ void PairHypDiff::field_gradients(const GradientField *fields, int nfields, int 
           grad_packed[static_cast<size_t>(i) * ntot + o] = fields[c].value[static_cast<size_t>(i) * fields[c].ncomp + a];
     packed = grad_packed.data();
   }
-  grad_out.resize(static_cast<size_t>(nlocal) * 3 * ntot);
-  double *out = grad_out.data();
+  const double *V = grad_volume.data();
+  const int *mask = atom->mask;
   switch (ntot) {
-    case 1: gradients_packed<1>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
-    case 3: gradients_packed<3>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
-    case 4: gradients_packed<4>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
-    case 6: gradients_packed<6>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
-    case 7: gradients_packed<7>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
-    case 9: gradients_packed<9>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
-    case 10: gradients_packed<10>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out); break;
+    case 1: gradients_packed<1>(*this, packed, V, mask, groupbit, corrected, fields, nfields); break;
+    case 3: gradients_packed<3>(*this, packed, V, mask, groupbit, corrected, fields, nfields); break;
+    case 4: gradients_packed<4>(*this, packed, V, mask, groupbit, corrected, fields, nfields); break;
+    case 6: gradients_packed<6>(*this, packed, V, mask, groupbit, corrected, fields, nfields); break;
+    case 7: gradients_packed<7>(*this, packed, V, mask, groupbit, corrected, fields, nfields); break;
+    case 9: gradients_packed<9>(*this, packed, V, mask, groupbit, corrected, fields, nfields); break;
+    case 10: gradients_packed<10>(*this, packed, V, mask, groupbit, corrected, fields, nfields); break;
     default:
       // any other count: the run-time record size (the same sums, loops not unrolled)
-      gradients_packed<0>(*this, packed, grad_volume.data(), atom->mask, groupbit, corrected, out, ntot);
-  }
-  // unpacked to each field's own layout
-  const int *mask = atom->mask;
-  for (int i = 0; i < nlocal; ++i) {
-    if (groupbit && !(mask[i] & groupbit)) continue;
-    const double *src = out + static_cast<size_t>(i) * 3 * ntot;
-    for (int c = 0; c < nfields; ++c) {
-      double *dst = fields[c].grad + static_cast<bigint>(i) * fields[c].grad_stride;
-      for (int a = 0; a < 3 * fields[c].ncomp; ++a) dst[a] = *src++;
-    }
+      gradients_packed<0>(*this, packed, V, mask, groupbit, corrected, fields, nfields, ntot);
   }
 }
 
@@ -801,7 +841,7 @@ void PairHypDiff::unpack_forward_comm(int n, int first, double *buf)
 double PairHypDiff::memory_usage()
 {
   return static_cast<double>(nmax) * (6 * sizeof(double) + 2 * sizeof(double) + 4 * sizeof(int) + 2 * sizeof(void *)) +
-      (support_jpage ? support_jpage->size() + support_wpage->size() : 0.0) +
+      (support_wpage ? support_wpage->size() : 0.0) +
       static_cast<double>(shared_pairs.first.capacity() + shared_pairs.num.capacity() +
                           shared_pairs.j.capacity()) * sizeof(int) +
       static_cast<double>(shared_pairs.w.capacity()) * sizeof(double);

@@ -178,6 +178,14 @@ class PairHypDiff : public Pair, public HypDiff::NeighbourEngine {
   // skin-inflated list is inside is unpredictable, a branch there mispredicts.
   int interacting_neighbours(int i, const class NeighList *l, std::vector<int> &out,
                              int groupbit = 0) const;
+  // The same pairs, each once over the ranks, from the own-support lists of the density pass
+  // (no walk of the skin-inflated list, no half list: one int per pair less): local i visits
+  // j in its support when i is not in j's (r >= 2 h_j), or when it is and i has the pair's
+  // side of a newton-on half list (halffull/newton: a local j > i, a ghost j "above" i; in a
+  // triclinic box with its tolerance). The sides of the density pass's own test (r < 2h, the
+  // same r), so the pair is counted once wherever both agree on r; a pair whose r the two ranks
+  // of a periodic ghost round differently sits at the support's edge, where its terms vanish.
+  int interacting_pairs(int i, std::vector<int> &out) const;
   // Calls f(j, r_ij, w_r) for the neighbours of local atom i with r_ij < 2 h_i, w_r =
   // W'(r_ij, h_i)/r_ij, from the support list the density pass keeps (no search of the
   // skin-inflated neighbour list, no square roots, no kernel evaluation).
@@ -194,20 +202,22 @@ class PairHypDiff : public Pair, public HypDiff::NeighbourEngine {
   bool comm_rmass = false;
   CommStage comm_stage = COMM_DENSITY;
   std::vector<double> rbuf, mbuf, sbuf;
-  mutable std::vector<double> grad_volume, grad_packed, grad_out;    // scratch of field_gradients
-  std::vector<int> jbuf;
+  mutable std::vector<double> grad_volume, grad_packed;    // scratch of field_gradients
+  std::vector<int> jbuf, kbuf, lbuf;    // density pass: candidates, their list positions, the list's entries
+  std::vector<char> taken;              // density pass: the list's entries that are in the support
   std::vector<char> type_pair_used;    // (ntypes+1)^2: init_one(i, j) was called for i, j
-  // own-support list of the last density pass: support_jp[i][k] and the kernel slope
-  // support_wp[i][k] = W'(r_ij, h_i)/r_ij (every pass over the support needs it, not r: one
-  // kernel evaluation per entry and step instead of one per pass), k < support_num[i].
-  // In LAMMPS pages (as its neighbour lists): a growing vector would hold up to twice its data,
-  // and three times while it is copied, at the peak of the memory a node can hold (issue 12)
-  MyPage<int> *support_jpage = nullptr;
+  // own-support list of the last density pass: the first support_num[i] entries of i's full
+  // neighbour list (the density pass moves them to the front, in the list's order: support_jp[i]
+  // is firstneigh[i], entries masked with NEIGHMASK) and the kernel slope support_wp[i][k] =
+  // W'(r_ij, h_i)/r_ij (every pass over the support needs it, not r: one kernel evaluation per
+  // entry and step instead of one per pass). The slopes in LAMMPS pages (as its neighbour
+  // lists): a growing vector would hold up to twice its data, and three times while it is
+  // copied, at the peak of the memory a node can hold (issue 12)
   MyPage<double> *support_wpage = nullptr;
   int support_maxchunk = 0;
   bool support_valid = false;    // the pages hold the last density pass's supports
   void release_support_list();
-  std::vector<int *> support_jp;
+  std::vector<const int *> support_jp;
   std::vector<double *> support_wp;
   int *support_num = nullptr;
 
@@ -261,7 +271,7 @@ template <class F> void LAMMPS_NS::PairHypDiff::for_each_in_own_support(int i, F
   const double *sw = support_wp[i];
   const int num = support_num[i];
   for (int k = 0; k < num; ++k) {
-    const int j = sj[k];
+    const int j = sj[k] & NEIGHMASK;
     const HypDiff::Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
     f(j, rij, sw[k]);
   }

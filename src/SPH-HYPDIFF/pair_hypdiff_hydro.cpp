@@ -129,6 +129,8 @@ void PairHypDiffHydro::init_style()
                "with x and v)");
   // LESPH pair gradients need C_j of ghosts
   if (gradient == Gradient::LESPH) ghost_cmat_requested = true;
+  // the force pass visits its pairs from the own-support lists (interacting_pairs)
+  support_list_requested = true;
   // the kernel-sum density's rate (mhd_energy exact) takes its geometry from the density pass
   density_dh_requested = mhd && mhd_energy_exact;
   // the pair loop's instance for this scene, once (again when a channel attaches itself)
@@ -191,20 +193,6 @@ void PairHypDiffHydro::detach_channel(HypDiff::FusedChannel *c)
   select_loop();
 }
 
-// the engine's passes (h, rho, C_i, gradients) need every neighbour of i: the full list (id 0);
-// the force pass visits each pair once: a half list (id 1, newton on)
-void PairHypDiffHydro::add_neighbor_requests()
-{
-  PairHypDiff::add_neighbor_requests();
-  neighbor->add_request(this)->set_id(HALF_LIST_ID);
-}
-
-void PairHypDiffHydro::init_list(int id, NeighList *ptr)
-{
-  if (id == HALF_LIST_ID) half_list = ptr;
-  else
-    list = ptr;
-}
 
 const double *PairHypDiffHydro::field_rate(const std::string &name) const
 {
@@ -505,6 +493,7 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
   double *acc = WITH_MODULE ? module_acc.data() : nullptr;
   const int nlocal = atom->nlocal;
   const double *h = fluid->h();
+  const double *iH = inv_support.data();
   const double *rho = fluid->rho();
   double **x = atom->x;
   double **f = atom->f;
@@ -528,9 +517,9 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
     sp.w.clear();
     sp.step = update->ntimestep;
   }
-  for (int ii = 0; ii < half_list->inum; ++ii) {
-    const int i = half_list->ilist[ii];
-    const double Pi = pres[i], ci = csnd[i], hi = h[i], rhoi = rho[i], mi = mass_of(i);
+  for (int ii = 0; ii < list->inum; ++ii) {
+    const int i = list->ilist[ii];
+    const double Pi = pres[i], ci = csnd[i], hi = h[i], rhoi = rho[i], mi = mass_of(i), iHi = iH[i];
     const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
     Mat3 Mi;
     if constexpr (RECON)
@@ -551,7 +540,7 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
     }
     // the module's sums of i in registers over its pairs (acc_j may be any atom but i)
     double acc_i[X::NACC > 0 ? X::NACC : 1] = {};
-    const int npair = interacting_neighbours(i, half_list, pair_j);
+    const int npair = interacting_pairs(i, pair_j);
     if (share) {
       sp.first[i] = static_cast<int>(sp.j.size());
       sp.num[i] = npair;
@@ -561,7 +550,7 @@ template <bool LESPH, bool RECON, bool MHD, class X> void PairHypDiffHydro::pair
       const Vec3 rij(x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
       const double rsq = rij.squaredNorm();
       const double r = std::sqrt(rsq);
-      const double wi = 0.5 * kernel.dw_dr(r, hi) / r, wj = 0.5 * kernel.dw_dr(r, h[j]) / r;
+      const double wi = 0.5 * kernel.dw_dr_ih(r, iHi) / r, wj = 0.5 * kernel.dw_dr_ih(r, iH[j]) / r;
       if (share) {    // 2 wi = W'(r, h_i)/r to the bit (a power of 2)
         sp.j.push_back(j);
         sp.w.push_back(2.0 * wi);
@@ -874,12 +863,12 @@ template <bool LESPH, bool RECON, bool MHD> void PairHypDiffHydro::diagnose_pair
     double mag = -1.0;
   } first, largest;
   const double alpha1 = std::min(av_alpha, 1.0), beta1 = std::min(av_beta, 2.0);
-  for (int ii = 0; ii < half_list->inum && first.term < 0; ++ii) {
-    const int i = half_list->ilist[ii];
+  for (int ii = 0; ii < list->inum && first.term < 0; ++ii) {
+    const int i = list->ilist[ii];
     const double hi = h[i], rhoi = rho[i], mi = mass_of(i), ci = csnd[i];
     const Vec3 vi(vstate[i][0], vstate[i][1], vstate[i][2]);
     const double fi = use_grad ? vgrad[i][9] : 1.0;
-    const int npair = interacting_neighbours(i, half_list, pair_j);
+    const int npair = interacting_pairs(i, pair_j);
     for (int k = 0; k < npair && first.term < 0; ++k) {
       const int j = pair_j[k];
       const int side = (target && tag[i] == target) ? 0 : (target && tag[j] == target) ? 1 : -1;
@@ -1124,9 +1113,12 @@ void PairHypDiffHydro::force_pass(int, int)
   const double *rho = fluid->rho();
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
+  const double *h = fluid->h();
   pres.resize(nall);
   csnd.resize(nall);
+  inv_support.resize(nall);
   for (int i = 0; i < nall; ++i) {
+    inv_support[i] = 0.5 / h[i];    // 1/H: the kernel slopes of the pair loop divide nothing
     pres[i] = ideal_gas_pressure(rho[i], ustate[i], gamma);
     csnd[i] = ideal_gas_sound_speed(ustate[i], gamma);
     dudt_hydro[i] = 0.0;

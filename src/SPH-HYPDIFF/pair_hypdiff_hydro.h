@@ -48,7 +48,6 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
-  void init_list(int, class NeighList *) override;
   double memory_usage() override;
 
   // ---- HypDiff::FluidPhysics: what fix hypdiff/fluid integrates ----
@@ -112,11 +111,9 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
 
  protected:
   void force_pass(int, int) override;
-  void add_neighbor_requests() override;
 
  private:
-  static constexpr int HALF_LIST_ID = 1;
-  class NeighList *half_list = nullptr;    // the force pass's list; the engine's full list is 'list'
+  // the force pass visits each pair once, from the engine's full list (interacting_pairs)
   int hmax = 0;
   double **vstate = nullptr;    // velocity used by the force pass (local + ghost)
   double *ustate = nullptr;     // u used by the force pass (local + ghost)
@@ -125,6 +122,7 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   double *psistate = nullptr;   // psi/c_h used by the force pass (mhd, clean; local + ghost)
   double **bgrad = nullptr;     // M_B (9, row-major dB_a/dx_b) (mhd; local + ghost with recon)
   std::vector<double> pres, csnd;    // P and c_s (c_fast with MHD) of local + ghost atoms
+  std::vector<double> inv_support;    // 1/H = 0.5/h of local + ghost atoms (the pair loop's kernel slopes)
   std::vector<double> vol, inv_rho, fbeta;    // MHD: m/rho, 1/rho, Borve f(beta) of local + ghost atoms
   std::vector<double> resist_rate;   // MHD, resist_alpha > 0: lambda_i = sum_j V_j rate_ij (local + ghost)
   std::vector<double> rho_rate;      // MHD, mhd_energy exact: d rho/dt of the kernel sum (local atoms)
