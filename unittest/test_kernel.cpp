@@ -746,6 +746,8 @@ TEST(KernelTextErrors, PolynomialMustVanishAtTheSupport)
   }
 }
 
+// to the bit: the density pass takes W' and W of a support member from one call, and the later
+// passes' kernel values must be the same numbers
 TEST(KernelBasis, ShapeAndDerivativeTogetherMatchSeparate)
 {
   for (const auto &name : HypDiff::kernel_basis_names()) {
@@ -754,13 +756,22 @@ TEST(KernelBasis, ShapeAndDerivativeTogetherMatchSeparate)
       const double q = 1.05 * k / 1000.0;
       double f, df;
       basis_shape_and_derivative(b, q, f, df);
-      EXPECT_NEAR(f, basis_shape(b, q), 1e-14) << name << " q=" << q;
-      EXPECT_NEAR(df, basis_shape_derivative(b, q), 1e-13) << name << " q=" << q;
+      EXPECT_EQ(f, basis_shape(b, q)) << name << " q=" << q;
+      EXPECT_EQ(df, basis_shape_derivative(b, q)) << name << " q=" << q;
+    }
+    const Kernel one = Kernel::from_name(name);    // the one-basis fast path
+    for (double q : {0.0, 0.13, 0.5, 0.77, 0.999}) {
+      double s, ds;
+      one.shape_and_derivative(q, s, ds);
+      EXPECT_EQ(s, one.shape(q)) << name;
+      EXPECT_EQ(ds, one.shape_derivative(q)) << name;
     }
   }
   const Kernel k = Kernel::from_text("basis wendland/c2 0.25\nbasis wendland/c6 0.75\n");
-  double s, ds;
-  k.shape_and_derivative(0.4, s, ds);
-  EXPECT_NEAR(s, k.shape(0.4), 1e-14);
-  EXPECT_NEAR(ds, k.shape_derivative(0.4), 1e-13);
+  for (double q : {0.0, 0.4, 0.9}) {
+    double s, ds;
+    k.shape_and_derivative(q, s, ds);
+    EXPECT_EQ(s, k.shape(q));
+    EXPECT_EQ(ds, k.shape_derivative(q));
+  }
 }

@@ -88,38 +88,14 @@ inline double basis_shape_derivative(KernelBasis b, double q)
   return 0.0;
 }
 
-// f(q) and f'(q) together, sharing the powers of (1 - q): the h solve evaluates both for every
-// neighbour at every Newton step. Equal to basis_shape / basis_shape_derivative.
+// f(q) and f'(q) together (the h solve evaluates both for every neighbour at every Newton
+// step, the density pass both for every support member): the two expressions above, inlined
+// together so that the compiler shares the powers of (1 - q), and equal to them to the bit by
+// construction (the passes that take one from here and the other from basis_shape agree).
 inline void basis_shape_and_derivative(KernelBasis b, double q, double &f, double &df)
 {
-  if (q >= 1.0) {
-    f = df = 0.0;
-    return;
-  }
-  const double t = 1.0 - q;
-  switch (b) {
-    case KernelBasis::WENDLAND_C2: {
-      const double t3 = t * t * t;
-      f = t3 * t * (1.0 + 4.0 * q);
-      df = -20.0 * q * t3;
-      return;
-    }
-    case KernelBasis::WENDLAND_C4: {
-      const double t5 = detail::pow5(t);
-      f = t5 * t * (1.0 + 6.0 * q + 35.0 / 3.0 * q * q);
-      df = -56.0 / 3.0 * q * t5 * (1.0 + 5.0 * q);
-      return;
-    }
-    case KernelBasis::WENDLAND_C6: {
-      const double t7 = detail::pow4(t) * t * t * t;
-      f = t7 * t * (1.0 + 8.0 * q + 25.0 * q * q + 32.0 * q * q * q);
-      df = -22.0 * q * t7 * (1.0 + 7.0 * q + 16.0 * q * q);
-      return;
-    }
-    default:
-      f = basis_shape(b, q);
-      df = basis_shape_derivative(b, q);
-  }
+  f = basis_shape(b, q);
+  df = basis_shape_derivative(b, q);
 }
 
 // 3D normalisation sigma of a basis kernel (analytic), so that sigma/H^3 f(r/H) integrates to 1.

@@ -518,32 +518,49 @@ void PairHypDiff::density_pass()
       mbuf[inside] = m;
       inside += r < H;
     }
-    {
+    // (after the first step the supports are mostly in place already: nothing to move then)
+    bool in_place = true;
+    for (int k = 0; k < inside; ++k) in_place &= kbuf[k] == k;
+    if (!in_place) {
       lbuf.assign(jlist, jlist + jnum);    // the entries as the list has them (special bits too)
-      taken.assign(jnum, 0);
-      for (int k = 0; k < inside; ++k) {
-        jlist[k] = lbuf[kbuf[k]];
-        taken[kbuf[k]] = 1;
+      tbuf.resize(jnum + 1);
+      // the members' positions kbuf[0..inside) ascend: a merge, branch-free
+      int p = 0, t = 0;
+      for (int jj = 0; jj < jnum; ++jj) {
+        const bool member = p < inside && kbuf[p] == jj;
+        tbuf[t] = lbuf[jj];
+        t += !member;
+        p += member;
       }
-      int m = inside;
-      for (int jj = 0; jj < jnum; ++jj)
-        if (!taken[jj]) jlist[m++] = lbuf[jj];
+      for (int k = 0; k < inside; ++k) jlist[k] = lbuf[kbuf[k]];
+      std::copy(tbuf.begin(), tbuf.begin() + t, jlist + inside);
     }
     const int *sj = jlist;
-    const double iH = 0.5 / h[i];
-    for (int k = 0; k < inside; ++k) sw[k] = kernel.dw_dr_ih(rbuf[k], iH) / rbuf[k];
-    if (density_dh_requested) {
-      // the sums of kernel_density_rate's geometry (the same expressions, in the same order)
-      const double hi = h[i], mi = mass_of(i);
-      const double w0 = kernel.w(0.0, hi);
-      double n_sum = f_self * w0, n_dh = -3.0 * f_self * w0 / hi;
-      double rho_dh = mi * n_dh;
-      for (int k = 0; k < inside; ++k) {
-        const double r = rbuf[k];
-        const double w = kernel.w(r, hi);
+    // per member one kernel evaluation, W and W' together (basis_shape_and_derivative equals the
+    // separate expressions to the bit): the slope W'/r of the later passes, the density sum and,
+    // for mhd_energy exact, the sums of kernel_density_rate's geometry (the same expressions as
+    // Kernel::w, Kernel::dw_dr_ih and density_sum, in the same order: the same numbers)
+    const double hi = h[i], mi = mass_of(i);
+    const double iH = 0.5 / hi;    // = 1/(2 h): density_sum's 1/H to the bit
+    const double m_self = density_number ? 1.0 : mi;
+    double s_rho = f_self * m_self * kernel.shape(0.0);
+    const bool dh = density_dh_requested;
+    const double w0 = dh ? kernel.w(0.0, hi) : 0.0;
+    double n_sum = f_self * w0, n_dh = dh ? -3.0 * f_self * w0 / hi : 0.0;
+    double rho_dh = mi * n_dh;
+    for (int k = 0; k < inside; ++k) {
+      const double r = rbuf[k];
+      double f, df;
+      kernel.shape_and_derivative(r * iH, f, df);
+      sw[k] = df * (iH * iH) * (iH * iH) / r;
+      s_rho += mbuf[k] * f;
+      if (dh) {
+        const double w = f * iH * iH * iH;
         const double dwdh = -(3.0 * w + sw[k] * r * r) / hi;
         n_sum += w, n_dh += dwdh, rho_dh += (density_number ? mi : mbuf[k]) * dwdh;
       }
+    }
+    if (dh) {
       double *d = density_dh.data() + 3 * static_cast<size_t>(i);
       d[0] = n_sum, d[1] = n_dh, d[2] = rho_dh;
     }
@@ -551,9 +568,8 @@ void PairHypDiff::density_pass()
     support_jp[i] = sj, support_wp[i] = sw;    // sj: the list's entries (mask with NEIGHMASK)
     support_num[i] = inside;
     ncount[i] = inside;
-    rho[i] = density_number
-        ? mass_of(i) * density_sum(kernel, rbuf.data(), mbuf.data(), inside, 1.0, hr.h, f_self)
-        : density_sum(kernel, rbuf.data(), mbuf.data(), inside, mass_of(i), hr.h, f_self);
+    const double rho_sum = s_rho * iH * iH * iH;
+    rho[i] = density_number ? mi * rho_sum : rho_sum;
     if (!(rho[i] > 0.0) || !std::isfinite(rho[i]) || !std::isfinite(h[i]))
       if (!bad_rho) bad_rho = tag[i], bad_rho_val = rho[i];
   }

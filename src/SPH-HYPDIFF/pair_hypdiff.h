@@ -203,8 +203,8 @@ class PairHypDiff : public Pair, public HypDiff::NeighbourEngine {
   CommStage comm_stage = COMM_DENSITY;
   std::vector<double> rbuf, mbuf, sbuf;
   mutable std::vector<double> grad_volume, grad_packed;    // scratch of field_gradients
-  std::vector<int> jbuf, kbuf, lbuf;    // density pass: candidates, their list positions, the list's entries
-  std::vector<char> taken;              // density pass: the list's entries that are in the support
+  std::vector<int> jbuf, kbuf, lbuf, tbuf;    // density pass: candidates, their list positions, the list's
+                                              // entries, the entries after the support
   std::vector<char> type_pair_used;    // (ntypes+1)^2: init_one(i, j) was called for i, j
   // own-support list of the last density pass: the first support_num[i] entries of i's full
   // neighbour list (the density pass moves them to the front, in the list's order: support_jp[i]
