@@ -680,11 +680,6 @@ INSTANTIATE_TEST_SUITE_P(
                   "set group all d_u 1", "fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs fused",
                   "run 0 post no"},
                  "pairs fused: pair_style hypdiff cannot run the channel: it has no pair loop with modules"},
-        BadHydro{"fused_with_nu",
-                 {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass nu 0.2",
-                  "pair_coeff * *", "set group all d_u 1",
-                  "fix d all hypdiff/diffusion kappa_par 1 tau 1 align isotropic pairs fused", "run 0 post no"},
-                 "has a module already (nu 0.2"},
         BadHydro{"unknown_keyword", {"fix f all hypdiff/fluid integrate yes", "pair_style hypdiff/hydro recon no density mass viscosity 1"},
                  "gamma, av_alpha, av_beta, av_switch, av_soft, av_alpha_max, av_decay, recon, courant"},
         BadHydro{"static_hydro",
@@ -826,8 +821,62 @@ INSTANTIATE_TEST_SUITE_P(
                       FusedCase{"gdsph", "gradient sph recon no", ""},
                       FusedCase{"lesph_recon_sph_slopes", "gradient lesph recon yes", "recon_gradient sph"},
                       FusedCase{"lesph_conjugate_extrema", "gradient lesph recon no", "divergence conjugate diss_select extrema"},
-                      FusedCase{"gdsph_aligned_own", "gradient sph recon yes", "diss_aligned yes dtensor own volume rhoi pair_density own"}),
+                      FusedCase{"gdsph_aligned_own", "gradient sph recon yes", "diss_aligned yes dtensor own volume rhoi pair_density own"},
+                      FusedCase{"lesph_recon_nu", "gradient lesph recon yes nu 0.2", ""}),
     [](const auto &info) { return std::string(info.param.name); });
+
+// Two modules in one visit (ModulePack: nu and a fused channel): the channel adds no force, so
+// the forces are those of the viscosity alone (to round-off: a pack with the channel forms gbar
+// from its one-sided parts); du/dt is the viscosity run's plus the channel run's minus the plain
+// hydro's, to round-off; the step limit is the smaller of the two (nu 2: the viscosity's binds)
+TEST(FusedChannel, ViscosityAndChannelInOneVisit)
+{
+  struct Out {
+    std::vector<double> f, du;
+    double dt;
+  };
+  auto run = [](bool nu, bool channel) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({"neighbor 0.5 bin", "fix fl all hypdiff/fluid integrate yes",
+            std::string("pair_style hypdiff/hydro density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6 "
+                        "gradient lesph recon yes") + (nu ? " nu 2.0" : ""),
+            "pair_coeff * *", "variable u0 atom 1.0+0.5*sin(2*PI*x/10)+(z>5)", "set group all d_u v_u0",
+            "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0"});
+    if (channel) l.cmd(FUSED + " pairs fused");
+    l.cmd("run 0 post no");
+    auto *pair = dynamic_cast<LAMMPS_NS::PairHypDiffHydro *>(l.lmp->force->pair);
+    Out o;
+    for (int i = 0; i < l.lmp->atom->nlocal; ++i) {
+      for (int d = 0; d < 3; ++d) o.f.push_back(l.lmp->atom->f[i][d]);
+      o.du.push_back(pair->dudt_hydro[i]);
+    }
+    o.dt = l.eval("dt");
+    return o;
+  };
+  const Out both = run(true, true), visc = run(true, false), chan = run(false, true), plain = run(false, false);
+  double fworst = 0.0, fscale = 0.0, visc_part = 0.0;
+  for (size_t k = 0; k < both.f.size(); ++k) {
+    fworst = std::max(fworst, std::fabs(both.f[k] - visc.f[k]));
+    fscale = std::max(fscale, std::fabs(visc.f[k]));
+    visc_part = std::max(visc_part, std::fabs(visc.f[k] - plain.f[k]));
+  }
+  EXPECT_LT(fworst, 1e-13 * fscale);
+  EXPECT_GT(visc_part, 1e-3 * fscale);    // the viscosity acts
+  double worst = 0.0, scale = 0.0, chan_part = 0.0;
+  for (size_t i = 0; i < both.du.size(); ++i) {
+    worst = std::max(worst, std::fabs(both.du[i] - (visc.du[i] + chan.du[i] - plain.du[i])));
+    scale = std::max(scale, std::fabs(both.du[i]));
+    chan_part = std::max(chan_part, std::fabs(chan.du[i] - plain.du[i]));
+  }
+  std::printf("[ MEASURE  ] nu + fused channel: forces vs nu alone %.2e of %.3e; du/dt vs the sum of the single "
+              "modules: %.2e of %.3e (channel part up to %.3e); dt %.6g (nu alone %.6g, channel alone %.6g)\n",
+              fworst, fscale, worst, scale, chan_part, both.dt, visc.dt, chan.dt);
+  EXPECT_GT(chan_part, 1e-3 * scale);    // the channel acts
+  EXPECT_LT(worst, 1e-12 * scale);
+  EXPECT_DOUBLE_EQ(both.dt, std::min(visc.dt, chan.dt));
+  EXPECT_LT(visc.dt, 0.9 * plain.dt);    // the viscosity's explicit limit binds: the pack applies it
+}
 
 // in a gas at rest the hydro's pair terms vanish (v_ij = 0): the pair loop's du/dt is the
 // channel's alone, and sum m du/dt = 0 to round-off (sum m u kept by the channel)

@@ -1068,11 +1068,11 @@ void FixHypDiffDiffusion::fused_prepare(DiffusionChannel &m, const double *u_sta
   m.epsilon = epsilon;
 }
 
-void FixHypDiffDiffusion::fused_finish(const double *acc)
+void FixHypDiffDiffusion::fused_finish(const double *acc, int stride)
 {
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; ++i)
-    for (int d = 0; d < 3; ++d) gflux[i][d] = (mask[i] & groupbit) ? acc[3 * i + d] : 0.0;
+    for (int d = 0; d < 3; ++d) gflux[i][d] = (mask[i] & groupbit) ? acc[static_cast<size_t>(stride) * i + d] : 0.0;
   if (!update->setupflag) ++steps_done;
   fused_step = update->ntimestep;
 }

@@ -56,7 +56,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics, public Hyp
   // HypDiff::FusedChannel (pairs fused): the channel as a module of the hydro's pair loop
   double *fused_gradient_target() override;
   void fused_prepare(HypDiff::DiffusionChannel &module, const double *u_state, bool corrected) override;
-  void fused_finish(const double *acc) override;
+  void fused_finish(const double *acc, int stride) override;
   bool fused() const { return pair_store == PairStore::FUSED; }
 
   // largest stable step of this channel (global), as set at the last pass A (inf before)

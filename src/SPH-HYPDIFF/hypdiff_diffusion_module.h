@@ -113,8 +113,9 @@ class FusedChannel {
   // forward comm), the channel's step limit; fills the module. corrected: the gradient pass
   // multiplied grad u~ by C_i
   virtual void fused_prepare(DiffusionChannel &module, const double *u_state, bool corrected) = 0;
-  // after the pair loop and its reverse comm: the module's sums (NACC per atom, local atoms)
-  virtual void fused_finish(const double *acc) = 0;
+  // after the pair loop and its reverse comm: the module's sums (NACC of them at acc + stride i
+  // for local atom i: stride is the loop module's record, larger when a pack holds the channel)
+  virtual void fused_finish(const double *acc, int stride) = 0;
 };
 
 }    // namespace HypDiff

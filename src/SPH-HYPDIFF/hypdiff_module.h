@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    SPH-HYPDIFF: physics modules of the hydro's pair loop (issue 22). No LAMMPS header.
 
-   pair_style hypdiff/hydro visits each interacting pair once (half list, r < max(H_i, H_j)). At
+   pair_style hypdiff/hydro visits each interacting pair once (r < max(H_i, H_j)). At
    each visit it computes the pair's geometry and state once (PairVisit: r_ij, the kernel
    slopes, the pair gradient gbar, v_ij, the masses and densities) and hands it to its own
    terms (pressure, viscosity, MHD) and then to the scene's optional module. A module is a type:
@@ -17,6 +17,7 @@
                                 its explicit step limit of atom i from its sums (inf if none).
    The hydro's loop is a template over the module type: NoModule (no module declared) compiles to
    nothing, so a scene pays only for what it declares; the loop instance is chosen once, at init.
+   ModulePack<A, B> runs two modules in one visit.
    A new module is its header, one line in the hydro's keyword parser and one in its instance
    table (pair_hypdiff_hydro.cpp, "modules"), its doc and its tests.
 ------------------------------------------------------------------------- */
@@ -59,6 +60,28 @@ struct NoModule {
   static constexpr bool PARTS = false;    // the visit carries gbar's one-sided parts
   HYPDIFF_PAIR_INLINE void pair(const PairVisit &, PairTerms &, double *, double *) const {}
   double step_limit(const double *, double, double) const { return std::numeric_limits<double>::infinity(); }
+};
+
+// Two modules in one loop (e.g. the physical viscosity and a fused diffusion channel): each
+// pair visit calls A then B with the same visit and terms; their sums sit side by side in each
+// atom's record (A's at [0, A::NACC), B's at [A::NACC, NACC)); the step limit is the smaller.
+// The pack is itself a module, so a third one packs again.
+template <class A, class B> struct ModulePack {
+  static constexpr int NACC = A::NACC + B::NACC;
+  static constexpr int OFFSET_B = A::NACC;    // where B's sums start in an atom's record
+  static constexpr bool PARTS = A::PARTS || B::PARTS;
+  A a;
+  B b;
+  HYPDIFF_PAIR_INLINE void pair(const PairVisit &p, PairTerms &t, double *acc_i, double *acc_j) const
+  {
+    a.pair(p, t, acc_i, acc_j);
+    b.pair(p, t, acc_i + OFFSET_B, acc_j + OFFSET_B);
+  }
+  double step_limit(const double *acc_i, double h_i, double courant) const
+  {
+    const double la = a.step_limit(acc_i, h_i, courant), lb = b.step_limit(acc_i + OFFSET_B, h_i, courant);
+    return la < lb ? la : lb;
+  }
 };
 
 }    // namespace HypDiff

@@ -170,17 +170,13 @@ void PairHypDiffHydro::select_loop()
 // fix hypdiff/diffusion pairs fused: its channel becomes the loop's module
 bool PairHypDiffHydro::attach_channel(HypDiff::FusedChannel *c, std::string &why)
 {
-  if (module == Module::SHEAR_VISCOSITY) {
-    why = fmt::format("pair_style {} has a module already (nu {}: one module per pair loop)", force->pair_style,
-                      shear_viscosity.nu);
-    return false;
-  }
   if (channel && channel != c) {
     why = "another fix hypdiff/diffusion runs in the hydro's pair loop already (one fused channel per loop)";
     return false;
   }
   channel = c;
-  module = Module::DIFFUSION;
+  // with nu > 0 both modules run in the one visit (ModulePack)
+  module = shear_viscosity.nu > 0.0 ? Module::VISCOSITY_AND_DIFFUSION : Module::DIFFUSION;
   select_loop();
   return true;
 }
@@ -481,6 +477,7 @@ template <bool LESPH, bool RECON, bool MHD> PairHypDiffHydro::PairLoop PairHypDi
   switch (module) {
     case Module::SHEAR_VISCOSITY: return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, ShearViscosity>;
     case Module::DIFFUSION: return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, DiffusionChannel>;
+    case Module::VISCOSITY_AND_DIFFUSION: return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, ViscousChannel>;
     case Module::NONE: break;
   }
   return &PairHypDiffHydro::pair_loop<LESPH, RECON, MHD, NoModule>;
@@ -1162,9 +1159,13 @@ void PairHypDiffHydro::force_pass(int, int)
   if (module_nacc() > 0) module_acc.assign(static_cast<size_t>(nall) * module_nacc(), 0.0);
   (this->*pair_loop_fn)();
   comm->reverse_comm(this);
-  if (channel) channel->fused_finish(module_acc.data());
+  // the channel's sums in each atom's record of the loop's module (behind the viscosity's in a pack)
+  if (channel)
+    channel->fused_finish(module_acc.data() + (module == Module::VISCOSITY_AND_DIFFUSION ? ViscousChannel::OFFSET_B : 0),
+                          module_nacc());
   dt_module_local = std::numeric_limits<double>::infinity();
   if (module == Module::SHEAR_VISCOSITY) module_step_limit<ShearViscosity>(fluid->h());
+  if (module == Module::VISCOSITY_AND_DIFFUSION) module_step_limit<ViscousChannel>(fluid->h());
   if (mhd && resist_alpha > 0.0) {
     // the resistive operator's eigenvalues lie in [-2 lambda_i, 0] (hypdiff_mhd.h): its step
     for (int i = 0; i < nlocal; ++i) {

@@ -91,7 +91,8 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   HypDiff::FusedChannel *channel = nullptr;
   bool attach_channel(HypDiff::FusedChannel *c, std::string &why) override;
   void detach_channel(HypDiff::FusedChannel *c) override;
-  enum class Module { NONE, SHEAR_VISCOSITY, DIFFUSION };
+  enum class Module { NONE, SHEAR_VISCOSITY, DIFFUSION, VISCOSITY_AND_DIFFUSION };
+  using ViscousChannel = HypDiff::ModulePack<HypDiff::ShearViscosity, HypDiff::DiffusionChannel>;
   Module module = Module::NONE;
   double dt_module_local = std::numeric_limits<double>::infinity();    // its step limit (this rank)
 
@@ -153,12 +154,14 @@ class PairHypDiffHydro : public PairHypDiff, public HypDiff::FluidPhysics {
   {
     if constexpr (std::is_same_v<X, HypDiff::ShearViscosity>) return shear_viscosity;
     else if constexpr (std::is_same_v<X, HypDiff::DiffusionChannel>) return diffusion_module;
+    else if constexpr (std::is_same_v<X, ViscousChannel>) return ViscousChannel{shear_viscosity, diffusion_module};
     else return X{};
   }
   int module_nacc() const
   {
     return module == Module::SHEAR_VISCOSITY ? HypDiff::ShearViscosity::NACC
         : module == Module::DIFFUSION        ? HypDiff::DiffusionChannel::NACC
+        : module == Module::VISCOSITY_AND_DIFFUSION ? ViscousChannel::NACC
                                              : 0;
   }
   void select_loop();    // pair_loop_fn for this scene's variant and module
