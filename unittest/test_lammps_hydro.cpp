@@ -878,6 +878,29 @@ TEST(FusedChannel, ViscosityAndChannelInOneVisit)
   EXPECT_LT(visc.dt, 0.9 * plain.dt);    // the viscosity's explicit limit binds: the pack applies it
 }
 
+// the jump clamp's statistics (output elements 6, 7) are counted with pairs fused too: over five
+// steps of the same scene the fractions agree with pairs shared's (the two schemes differ by
+// O(dt) in u, and fused also counts the set-up evaluation) to a few per cent
+TEST(FusedChannel, ClampStatisticsCounted)
+{
+  auto fractions = [](const std::string &pairs) {
+    Lmp l;
+    read_glass(l);
+    l.cmds({"neighbor 0.5 bin", "fix fl all hypdiff/fluid integrate yes",
+            "pair_style hypdiff/hydro density mass kernel wendland/c4 neighbors 64 cutoff auto 1.6 gradient lesph recon yes",
+            "pair_coeff * *", "variable u0 atom 1.0+0.5*sin(2*PI*x/10)+(z>5)", "set group all d_u v_u0",
+            "variable vx0 atom 0.3*sin(2*PI*y/10)", "velocity all set v_vx0 0 0", FUSED + " pairs " + pairs,
+            "run 5 post no"});
+    return std::vector<double>{l.eval("f_d[6]"), l.eval("f_d[7]")};
+  };
+  const auto shared = fractions("shared"), fused = fractions("fused");
+  std::printf("[ MEASURE  ] clamp fractions zeroed / capped: shared %.4f / %.4f, fused %.4f / %.4f\n", shared[0],
+              shared[1], fused[0], fused[1]);
+  EXPECT_GT(shared[0] + shared[1], 0.01);    // the clamp acts on this field
+  EXPECT_NEAR(fused[0], shared[0], 0.05 * shared[0]);
+  EXPECT_NEAR(fused[1], shared[1], 0.05 * shared[1] + 0.002);
+}
+
 // in a gas at rest the hydro's pair terms vanish (v_ij = 0): the pair loop's du/dt is the
 // channel's alone, and sum m du/dt = 0 to round-off (sum m u kept by the channel)
 TEST(FusedChannel, SumOfMassTimesUKeptAtRest)

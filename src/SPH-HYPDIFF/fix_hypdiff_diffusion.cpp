@@ -1060,6 +1060,8 @@ void FixHypDiffDiffusion::fused_prepare(DiffusionChannel &m, const double *u_sta
     r[R::INV_RHO] = inv_rho_[i], r[R::U] = u_state[i], r[R::IN_GROUP] = (mask[i] & groupbit) ? 1.0 : 0.0;
   }
   m.rec = fused_rec.data();
+  fused_count = JumpCount();
+  m.count = &fused_count;
   m.rules = pair_rules();
   m.tensor_rule = pair_tensor;
   m.isotropic_harmonic = align == Align::ISOTROPIC && pair_tensor == PairTensorRule::HARMONIC;
@@ -1073,6 +1075,7 @@ void FixHypDiffDiffusion::fused_finish(const double *acc, int stride)
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; ++i)
     for (int d = 0; d < 3; ++d) gflux[i][d] = (mask[i] & groupbit) ? acc[static_cast<size_t>(stride) * i + d] : 0.0;
+  clamp_active += fused_count.active, clamp_zeroed += fused_count.zeroed, clamp_capped += fused_count.capped;
   if (!update->setupflag) ++steps_done;
   fused_step = update->ntimestep;
 }

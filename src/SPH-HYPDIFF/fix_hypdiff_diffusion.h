@@ -57,6 +57,7 @@ class FixHypDiffDiffusion : public Fix, public HypDiff::FluidPhysics, public Hyp
   double *fused_gradient_target() override;
   void fused_prepare(HypDiff::DiffusionChannel &module, const double *u_state, bool corrected) override;
   void fused_finish(const double *acc, int stride) override;
+  HypDiff::JumpCount fused_count;    // the fused module's clamp statistics of one evaluation
   bool fused() const { return pair_store == PairStore::FUSED; }
 
   // largest stable step of this channel (global), as set at the last pass A (inf before)

@@ -52,6 +52,10 @@ struct DiffusionChannel {
   bool volume_j = true, diss_kernel = true;
   bool isotropic_harmonic = false;    // every D is kperp I (align isotropic) and the rule HARMONIC
   double epsilon = 0.01;
+  // the jump clamp's statistics (the fix's output elements 6, 7): each pair is visited once over
+  // the ranks, so it counts its two sides, as the shared passes do; the fix's, zeroed before
+  // the loop (a pointer: the module is a const value in the loop)
+  JumpCount *count = nullptr;
 
   static DiffusionTensor tensor(const double *a)
   {
@@ -75,14 +79,13 @@ struct DiffusionChannel {
     const ChannelSide sj{b[R::U], Vec3(b[R::F], b[R::F + 1], b[R::F + 2]), b + R::GRAD, b[R::VDISS], b[R::TAU]};
     const Vec3 gui(a[R::GRAD], a[R::GRAD + 1], a[R::GRAD + 2]);
     const DiffusionTensor Di = tensor(a), Dj = tensor(b);
-    JumpCount none;
-    const double q = channel_pair_rate<false>(
+    const double q = channel_pair_rate<true>(
         rules, dens, p.rij, p.gbar, si, sj, gui, [&]() __attribute__((always_inline)) { return gfi; },
         [&]() __attribute__((always_inline)) {
           return eq11_geometry(diss_kernel, p.rij, wri, wrj, p.gbar, p.hbar, epsilon);
         },
         [&]() __attribute__((always_inline)) -> const DiffusionTensor & { return Di; },
-        [&]() __attribute__((always_inline)) -> const DiffusionTensor & { return Dj; }, 1.0, none);
+        [&]() __attribute__((always_inline)) -> const DiffusionTensor & { return Dj; }, 2.0, *count);
     t.du_i += p.mj * q;
     t.du_j -= p.mi * q;
     // Eq. 8 of u~: G^{n+1}
