@@ -27,7 +27,9 @@ namespace HypDiff {
 struct DiffusionTensor {
   Vec3 b = Vec3::Zero();
   double kpar = 0.0, kperp = 0.0;
-  HYPDIFF_PAIR_INLINE Vec3 apply(const Vec3 &g) const { return kperp * g + ((kpar - kperp) * b.dot(g)) * b; }
+  // inline, not forced: forced into the fix's static pass A its tensor products made the pass
+  // ~1.6x slower (bench_versions.sh, issue 22); the compiler inlines it where it pays
+  Vec3 apply(const Vec3 &g) const { return kperp * g + ((kpar - kperp) * b.dot(g)) * b; }
 };
 
 // What D is where the field vanishes (|B| <= bmin): b-hat is undefined there.
@@ -92,6 +94,30 @@ HYPDIFF_PAIR_INLINE void harmonic_weights(double Ki, double Kj, double &wi, doub
   const double a = Ki / m, b = Kj / m, s = 1.0 / (a + b);
   wi = b * s, wj = a * s;    // K_j/(K_i + K_j), K_i/(K_i + K_j)
 }
+// The overflow paths of the HARMONIC rule (conductivities near 1e154): rare, kept out of the pair
+// loops (inlined, their tensor products double the loops' code, which made the static passes
+// ~1.6x slower, issue 22)
+[[gnu::cold, gnu::noinline]] inline Vec3 harmonic_apply_weighted(const DiffusionTensor &Di, const DiffusionTensor &Dj,
+                                                                double rhoi, double rhoj, double Ki, double Kj,
+                                                                const Vec3 &g)
+{
+  double wi, wj;
+  harmonic_weights(Ki, Kj, wi, wj);
+  return Vec3((rhoi * wi) * Di.apply(g) + (rhoj * wj) * Dj.apply(g));
+}
+[[gnu::cold, gnu::noinline]] inline void harmonic_apply_both_weighted(const DiffusionTensor &Di,
+                                                                     const DiffusionTensor &Dj, double rhoi,
+                                                                     double rhoj, double Ki, double Kj,
+                                                                     const Vec3 &gi, const Vec3 &gj, Vec3 &Kgi,
+                                                                     Vec3 &Kgj)
+{
+  double wi, wj;
+  harmonic_weights(Ki, Kj, wi, wj);
+  const double ai = rhoi * wi, aj = rhoj * wj;
+  Kgi = ai * Di.apply(gi) + aj * Dj.apply(gi);
+  Kgj = aj * Dj.apply(gj) + ai * Di.apply(gj);
+}
+
 HYPDIFF_PAIR_INLINE Vec3 pair_conductivity_apply(const DiffusionTensor &Di, const DiffusionTensor &Dj,
                                     double rhoi, double rhoj, const Vec3 &g, PairTensorRule rule)
 {
@@ -104,9 +130,7 @@ HYPDIFF_PAIR_INLINE Vec3 pair_conductivity_apply(const DiffusionTensor &Di, cons
       if (!(Ksum > 0.0)) return Vec3::Zero();
       const Vec3 out = ((rhoi * Kj) * Di.apply(g) + (rhoj * Ki) * Dj.apply(g)) * (1.0 / Ksum);
       if (std::isfinite(out.sum())) return out;
-      double wi, wj;
-      harmonic_weights(Ki, Kj, wi, wj);
-      return Vec3((rhoi * wi) * Di.apply(g) + (rhoj * wj) * Dj.apply(g));
+      return harmonic_apply_weighted(Di, Dj, rhoi, rhoj, Ki, Kj, g);
     }
   }
 }
@@ -135,11 +159,7 @@ HYPDIFF_PAIR_INLINE void pair_conductivity_apply_both(const DiffusionTensor &Di,
   Kgj = (cj * Dj.apply(gj) + ci * Di.apply(gj)) * s;
   if (std::isfinite(Kgi.sum() + Kgj.sum())) return;
   // the products overflow (conductivities near 1e154): the weights first
-  double wi, wj;
-  harmonic_weights(Ki, Kj, wi, wj);
-  const double ai = rhoi * wi, aj = rhoj * wj;
-  Kgi = ai * Di.apply(gi) + aj * Dj.apply(gi);
-  Kgj = aj * Dj.apply(gj) + ai * Di.apply(gj);
+  harmonic_apply_both_weighted(Di, Dj, rhoi, rhoj, Ki, Kj, gi, gj, Kgi, Kgj);
 }
 
 // Eqs 15-16, one semi-implicit kick of the flux over dt_kick (half a step in the KDK scheme):
