@@ -64,12 +64,20 @@ def main():
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6, 4.2))
+        def variant(d):
+            # what the run changed against the defaults, short: "vdiss kappa, 128 ngb" dropped,
+            # parentheses cut ("every dissipation off (Eq. 11 ...)" -> "every dissipation off")
+            import re
+            keep = [p.strip() for p in re.sub(r"\([^)]*\)", "", d).split(",")]
+            keep = [p for p in keep if p and p not in ("vdiss kappa", "128 ngb")]
+            return ", ".join(keep) if keep else "defaults"
+        marker = {16: "o", 32: "s", 48: "D", 64: "^"}
+        fig, ax = plt.subplots(figsize=(8.5, 4.4))
         for r, cps, e in pts:
-            ax.loglog(cps, e, "o", label=f"{r['label']} (nx {r['nx']})")
+            ax.loglog(cps, e, marker.get(r["nx"], "o"), label=f"{r['label']}, nx {r['nx']}: {variant(r['defaults'])}")
         ax.set_xlabel("core seconds per t_buoy (this machine, shared)")
         ax.set_ylabel("|measured - exact| of 2 sigma t_buoy")
-        ax.legend(fontsize=6)
+        ax.legend(fontsize=6.5, loc="center left", bbox_to_anchor=(1.01, 0.5))
         fig.tight_layout()
         fig.savefig(os.path.join(args.out, "error_vs_time.png"), dpi=110)
     except ImportError:
