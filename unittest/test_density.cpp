@@ -131,3 +131,23 @@ TEST(DensitySum, IsMassWeightedKernelSum)
   EXPECT_NEAR(neighbour_number_smooth(k, r.data(), r.size(), h, fself), 4.0 * M_PI / 3.0 * H * H * H * n,
               1e-12);
 }
+
+// the engine's density pass takes each support member's slope W'/r and W from the density sum's
+// own kernel evaluation: the same numbers, to the bit, as Kernel::dw_dr and Kernel::w, and the
+// same sum as without them
+TEST(DensitySum, SlopesFromTheSameEvaluationAreTheKernels)
+{
+  for (const char *name : {"wendland/c4", "wendland/c2", "cubic", "quintic"}) {
+    const Kernel k = Kernel::from_name(name);
+    const std::vector<double> r = {0.1, 0.5, 0.9, 1.3, 1.39};
+    const std::vector<double> m = {1.0, 2.0, 0.5, 3.0, 7.0};
+    const double h = 0.7, fself = 0.97;
+    std::vector<double> slope(r.size()), w(r.size());
+    const double with = density_sum(k, r.data(), m.data(), r.size(), 1.5, h, fself, slope.data(), w.data());
+    EXPECT_EQ(with, density_sum(k, r.data(), m.data(), r.size(), 1.5, h, fself)) << name;
+    for (std::size_t j = 0; j < r.size(); ++j) {
+      EXPECT_EQ(slope[j], k.dw_dr(r[j], h) / r[j]) << name << " " << j;
+      EXPECT_EQ(w[j], k.w(r[j], h)) << name << " " << j;
+    }
+  }
+}

@@ -129,12 +129,24 @@ HResult solve_h_count(double *r, int n, int target, double h_max)
 }
 
 double density_sum(const Kernel &k, const double *r, const double *m, int n, double m_self,
-                   double h, double f_self)
+                   double h, double f_self, double *slope, double *w)
 {
   const double H = 2.0 * h;
-  const double iH = 1.0 / H;
+  const double iH = 1.0 / H;    // = 0.5/h to the bit (the same real number, rounded once)
   double s = f_self * m_self * k.shape(0.0);
-  for (int j = 0; j < n; ++j) s += m[j] * k.shape(r[j] * iH);
+  if (!slope) {
+    for (int j = 0; j < n; ++j) s += m[j] * k.shape(r[j] * iH);
+    return s * iH * iH * iH;
+  }
+  // one evaluation per member (shape_and_derivative equals shape and shape_derivative to the
+  // bit): the same numbers as Kernel::dw_dr_ih and Kernel::w
+  for (int j = 0; j < n; ++j) {
+    double f, df;
+    k.shape_and_derivative(r[j] * iH, f, df);
+    slope[j] = df * (iH * iH) * (iH * iH) / r[j];
+    if (w) w[j] = f * iH * iH * iH;
+    s += m[j] * f;
+  }
   return s * iH * iH * iH;
 }
 

@@ -43,9 +43,11 @@ HResult solve_h_smooth(const Kernel &k, const double *r, int n, double target, d
 // Count definition (reorders r). target is the integer neighbour number.
 HResult solve_h_count(double *r, int n, int target, double h_max);
 
-// rho_i = f_self m_i W(0,h) + sum_j m_j W(r_j,h).
+// rho_i = f_self m_i W(0,h) + sum_j m_j W(r_j,h). With slope (and w) given, also each
+// member's W'(r_j,h)/r_j (and W(r_j,h)) from the same kernel evaluation: the engine's density
+// pass keeps the slopes for its later passes (r_j > 0 then).
 double density_sum(const Kernel &k, const double *r, const double *m, int n, double m_self,
-                   double h, double f_self);
+                   double h, double f_self, double *slope = nullptr, double *w = nullptr);
 
 }    // namespace HypDiff
 

@@ -540,27 +540,23 @@ void PairHypDiff::density_pass()
     // separate expressions to the bit): the slope W'/r of the later passes, the density sum and,
     // for mhd_energy exact, the sums of kernel_density_rate's geometry (the same expressions as
     // Kernel::w, Kernel::dw_dr_ih and density_sum, in the same order: the same numbers)
+    // per member one kernel evaluation (density_sum with the slopes): W'/r for the later passes,
+    // the density sum and, for mhd_energy exact, W for the sums of kernel_density_rate's geometry
+    // (the same expressions as Kernel::w and Kernel::dw_dr_ih, in the same order)
     const double hi = h[i], mi = mass_of(i);
-    const double iH = 0.5 / hi;    // = 1/(2 h): density_sum's 1/H to the bit
-    const double m_self = density_number ? 1.0 : mi;
-    double s_rho = f_self * m_self * kernel.shape(0.0);
     const bool dh = density_dh_requested;
-    const double w0 = dh ? kernel.w(0.0, hi) : 0.0;
-    double n_sum = f_self * w0, n_dh = dh ? -3.0 * f_self * w0 / hi : 0.0;
-    double rho_dh = mi * n_dh;
-    for (int k = 0; k < inside; ++k) {
-      const double r = rbuf[k];
-      double f, df;
-      kernel.shape_and_derivative(r * iH, f, df);
-      sw[k] = df * (iH * iH) * (iH * iH) / r;
-      s_rho += mbuf[k] * f;
-      if (dh) {
-        const double w = f * iH * iH * iH;
+    if (dh) wbuf.resize(inside + 1);
+    const double rho_sum = density_sum(kernel, rbuf.data(), mbuf.data(), inside, density_number ? 1.0 : mi, hi,
+                                       f_self, sw, dh ? wbuf.data() : nullptr);
+    if (dh) {
+      const double w0 = kernel.w(0.0, hi);
+      double n_sum = f_self * w0, n_dh = -3.0 * f_self * w0 / hi;
+      double rho_dh = mi * n_dh;
+      for (int k = 0; k < inside; ++k) {
+        const double r = rbuf[k], w = wbuf[k];
         const double dwdh = -(3.0 * w + sw[k] * r * r) / hi;
         n_sum += w, n_dh += dwdh, rho_dh += (density_number ? mi : mbuf[k]) * dwdh;
       }
-    }
-    if (dh) {
       double *d = density_dh.data() + 3 * static_cast<size_t>(i);
       d[0] = n_sum, d[1] = n_dh, d[2] = rho_dh;
     }
@@ -568,7 +564,6 @@ void PairHypDiff::density_pass()
     support_jp[i] = sj, support_wp[i] = sw;    // sj: the list's entries (mask with NEIGHMASK)
     support_num[i] = inside;
     ncount[i] = inside;
-    const double rho_sum = s_rho * iH * iH * iH;
     rho[i] = density_number ? mi * rho_sum : rho_sum;
     if (!(rho[i] > 0.0) || !std::isfinite(rho[i]) || !std::isfinite(h[i]))
       if (!bad_rho) bad_rho = tag[i], bad_rho_val = rho[i];

@@ -201,7 +201,7 @@ class PairHypDiff : public Pair, public HypDiff::NeighbourEngine {
   // ghosts then): the engine sends them itself before each density pass
   bool comm_rmass = false;
   CommStage comm_stage = COMM_DENSITY;
-  std::vector<double> rbuf, mbuf, sbuf;
+  std::vector<double> rbuf, mbuf, sbuf, wbuf;
   mutable std::vector<double> grad_volume, grad_packed;    // scratch of field_gradients
   std::vector<int> jbuf, kbuf, lbuf, tbuf;    // density pass: candidates, their list positions, the list's
                                               // entries, the entries after the support
